@@ -1,0 +1,11 @@
+"""cpgflow.runtime: blocks and ports, graphs and their YAML files, the scheduler, recordings."""
+from .block import Block, In, NoParams, Out, PerInstanceFloat, Port, State
+from .errors import CpgflowError, GraphError, ParameterError, RunError
+from .graph import Graph
+from .recording import Recording
+from .registry import register, registered, resolve
+from .scheduler import Simulator
+
+__all__ = ["Block", "In", "Out", "Port", "State", "NoParams", "PerInstanceFloat", "Graph",
+           "Simulator", "Recording", "register", "registered", "resolve", "CpgflowError",
+           "GraphError", "ParameterError", "RunError"]

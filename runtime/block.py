@@ -1,0 +1,276 @@
+"""The block model: typed ports, validated parameters, state kept outside the block.
+
+A block *declares* everything before the first tick (after Drake's LeafSystem):
+
+- ``inputs`` / ``outputs``: :class:`Port` tuples (name, dtype, shape, unit, range, doc);
+- ``Params``: a pydantic model, validated on construction and on every change;
+- ``states``: :class:`State` tuples; the values live in the simulator's context, never on the
+  block, so reset, checkpoint, cloning and batched runs cost nothing on the block side;
+- ``output(...)``: computes the outputs that are not plain state. Its *signature* declares the
+  direct feedthrough: an output computed from an input argument depends on that input in the same
+  tick. An output declared with ``state="..."`` shows that state variable and never feeds through.
+- ``update(...)``: the next state from this tick's inputs and state (the two-phase update: a
+  neuron's output at tick t is its state, computed from the inputs of tick t-1).
+
+``output`` and ``update`` name their arguments after ports and states; the scheduler binds them
+once at build time and calls them positionally. They must not mutate their inputs (a block may
+update its own array states in place). They are written once for both execution modes: with the
+batch axis (numpy arrays of shape ``(B, *shape)``) and without it (batch 1, plain scalars), so
+index trailing axes with ``...`` and use ``self.m`` for maths (``self.m.tanh``, ``self.m.where``):
+both modes then compute bit-identical values.
+"""
+from __future__ import annotations
+
+import inspect
+from dataclasses import dataclass, field
+from typing import Annotated, Any, Callable, ClassVar
+
+import numpy as np
+from pydantic import BaseModel, BeforeValidator, ConfigDict, ValidationError
+
+from .errors import ParameterError
+from . import mathns
+
+DTYPES = ("float64", "int64", "bool")
+
+
+@dataclass(frozen=True)
+class Port:
+    """A typed input or output. ``default`` (inputs only) makes the input optional."""
+
+    name: str
+    dtype: str = "float64"
+    shape: tuple[int, ...] = ()
+    unit: str | None = None
+    range: tuple[float, float] | None = None
+    doc: str = ""
+    default: Any = None
+    state: str | None = None  # outputs only: the state variable this output shows
+
+    def __post_init__(self):
+        if self.dtype not in DTYPES:
+            raise ValueError(f"port {self.name!r}: dtype must be one of {DTYPES}, got {self.dtype!r}")
+        object.__setattr__(self, "shape", tuple(int(n) for n in self.shape))
+
+    @property
+    def required(self) -> bool:
+        return self.default is None
+
+    @property
+    def type_str(self) -> str:
+        return self.dtype + (f"[{','.join(map(str, self.shape))}]" if self.shape else "")
+
+
+def In(name: str, dtype: str = "float64", shape: tuple[int, ...] = (), *, default: Any = None,
+       unit: str | None = None, range: tuple[float, float] | None = None, doc: str = "") -> Port:
+    """Declare an input port."""
+    return Port(name, dtype, shape, unit, range, doc, default)
+
+
+def Out(name: str, dtype: str = "float64", shape: tuple[int, ...] = (), *, state: str | None = None,
+        unit: str | None = None, range: tuple[float, float] | None = None, doc: str = "") -> Port:
+    """Declare an output port; ``state=`` makes it show a state variable (no feedthrough)."""
+    return Port(name, dtype, shape, unit, range, doc, None, state)
+
+
+@dataclass(frozen=True)
+class State:
+    """A state variable: per-instance shape, dtype and initial value.
+
+    ``init`` is a constant, the name of a parameter, or a callable ``f(block) -> value``.
+    """
+
+    name: str
+    init: Any = 0.0
+    dtype: str = "float64"
+    shape: tuple[int, ...] = ()
+    doc: str = ""
+
+
+class NoParams(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+def _as_list(value: Any) -> Any:
+    return value.tolist() if isinstance(value, np.ndarray) else value
+
+
+PER_INSTANCE = "per_instance"
+#: A float parameter that may also be given one value per batch instance (a list of length B).
+PerInstanceFloat = Annotated[float | list[float], BeforeValidator(_as_list), PER_INSTANCE]
+
+
+class Block:
+    """Base class of every block. Subclasses declare ports, ``Params``, ``states``, and define
+    ``output`` and/or ``update``; see the module docstring for the contract."""
+
+    Params: ClassVar[type[BaseModel]] = NoParams
+    inputs: ClassVar[tuple[Port, ...]] = ()
+    outputs: ClassVar[tuple[Port, ...]] = ()
+    states: ClassVar[tuple[State, ...]] = ()
+    #: how the block is drawn in wiring diagrams: "neuron", "delay", "source", "robot" or "".
+    kind: ClassVar[str] = ""
+
+    m = mathns.single  # rebound per build: mathns.single or mathns.batched
+    batch: int = 1
+    rng: np.random.Generator | None = None
+
+    _reserved: ClassVar[frozenset[str]] = frozenset()
+
+    def __init_subclass__(cls, **kw):
+        super().__init_subclass__(**kw)
+        clash = set(cls.Params.model_fields) & set(dir(Block))
+        if clash:
+            raise TypeError(f"{cls.__name__}: parameter names {sorted(clash)} shadow Block attributes")
+        if cls.Params is not NoParams and cls.Params.model_config.get("extra") != "forbid":
+            # unknown parameter names must be errors, not silently ignored
+            cls.Params.model_config["extra"] = "forbid"
+            cls.Params.model_rebuild(force=True)
+
+    def __init__(self, **params: Any):
+        self.params = self.validate_params(params)
+        self._bind_params()
+
+    # ----- parameters -------------------------------------------------------------------------
+    @classmethod
+    def validate_params(cls, params: dict[str, Any]) -> BaseModel:
+        try:
+            return cls.Params(**params)
+        except ValidationError as exc:
+            raise ParameterError(format_validation(cls.__name__, exc, params)) from None
+
+    def _bind_params(self) -> None:
+        for name in type(self.params).model_fields:
+            setattr(self, name, getattr(self.params, name))
+        self.configure()
+
+    def configure(self) -> None:
+        """Derive helper attributes from parameters (called after every parameter change)."""
+
+    def with_params(self, **changes: Any) -> "Block":
+        """A new block of the same type with some parameters changed (validated)."""
+        merged = {**self.params.model_dump(exclude_unset=True), **changes}
+        return type(self)(**merged)
+
+    def explicit_params(self) -> dict[str, Any]:
+        """The parameters that were set explicitly (what a graph file should write back)."""
+        return self.params.model_dump(exclude_unset=True, mode="json")
+
+    @classmethod
+    def per_instance_params(cls) -> set[str]:
+        return {n for n, f in cls.Params.model_fields.items() if PER_INSTANCE in f.metadata}
+
+    # ----- declarations ------------------------------------------------------------------------
+    def input_ports(self) -> tuple[Port, ...]:
+        """Input ports; override when they depend on parameters (e.g. a sum of n inputs)."""
+        return type(self).inputs
+
+    def output_ports(self) -> tuple[Port, ...]:
+        return type(self).outputs
+
+    def state_vars(self) -> tuple[State, ...]:
+        return type(self).states
+
+    def feedthrough(self) -> set[str]:
+        """Inputs that some output depends on within the same tick (read off ``output``)."""
+        if type(self).output is Block.output:
+            return set()
+        names = {p.name for p in self.input_ports()}
+        sig = inspect.signature(self.output)
+        if any(p.kind is p.VAR_POSITIONAL for p in sig.parameters.values()):
+            bound = {n for n in sig.parameters if n in names}
+            return bound | {p.name for p in self.input_ports()
+                            if p.name not in {s.name for s in self.state_vars()}}
+        return {n for n in sig.parameters if n in names}
+
+    def computed_outputs(self) -> tuple[Port, ...]:
+        return tuple(p for p in self.output_ports() if p.state is None)
+
+    # ----- behaviour ---------------------------------------------------------------------------
+    def output(self, *args):  # pragma: no cover - overridden
+        raise NotImplementedError
+
+    def update(self, *args):  # pragma: no cover - overridden
+        raise NotImplementedError
+
+    def initial_state(self) -> dict[str, np.ndarray]:
+        """Initial state with the batch axis, shape ``(self.batch, *shape)``."""
+        out = {}
+        for s in self.state_vars():
+            value = s.init
+            if callable(value):
+                value = value(self)
+            elif isinstance(value, str):
+                value = getattr(self, value)
+            arr = np.asarray(value, dtype=s.dtype)
+            if arr.shape == (self.batch, *s.shape):
+                out[s.name] = arr.copy()
+            else:
+                out[s.name] = np.broadcast_to(arr, (self.batch, *s.shape)).copy()
+        return out
+
+    @property
+    def type_name(self) -> str:
+        return type(self).__name__
+
+    def describe(self) -> dict[str, Any]:
+        """Ports, parameters and states, as `cpgflow blocks` prints them."""
+        return {
+            "type": self.type_name,
+            "doc": (type(self).__doc__ or "").strip().splitlines()[0] if type(self).__doc__ else "",
+            "inputs": [port_dict(p) for p in self.input_ports()],
+            "outputs": [port_dict(p) for p in self.output_ports()],
+            "states": [s.name for s in self.state_vars()],
+            "feedthrough": sorted(self.feedthrough()),
+        }
+
+    def __repr__(self) -> str:
+        args = ", ".join(f"{k}={v!r}" for k, v in self.explicit_params().items())
+        return f"{self.type_name}({args})"
+
+
+def port_dict(p: Port) -> dict[str, Any]:
+    d: dict[str, Any] = {"name": p.name, "type": p.type_str}
+    if p.unit:
+        d["unit"] = p.unit
+    if p.range:
+        d["range"] = list(p.range)
+    if p.default is not None:
+        d["default"] = p.default
+    if p.doc:
+        d["doc"] = p.doc
+    return d
+
+
+def format_validation(type_name: str, exc: ValidationError, given: dict[str, Any]) -> str:
+    """One line per pydantic error: parameter, what was expected, what was given."""
+    lines = []
+    for err in exc.errors():
+        loc = ".".join(str(x) for x in err["loc"]) or "?"
+        if err["type"] == "extra_forbidden":
+            lines.append(f"{type_name} has no parameter '{loc}'")
+            continue
+        got = given.get(err["loc"][0], None) if err["loc"] else None
+        msg = err["msg"]
+        lines.append(f"{type_name} parameter '{loc}': {msg}" + (f" (got {got!r})" if got is not None else ""))
+    return "; ".join(lines)
+
+
+def call_plan(fn: Callable, ports: list[str], states: list[str], what: str) -> list[tuple[str, str]]:
+    """Bind a block method's arguments to ('in', port) / ('state', name), positional order."""
+    sig = inspect.signature(fn)
+    plan = []
+    for name, prm in sig.parameters.items():
+        if prm.kind is prm.VAR_POSITIONAL:
+            taken = {n for _, n in plan}
+            plan.extend(("in", p) for p in ports if p not in taken)
+        elif name in states:
+            plan.append(("state", name))
+        elif name in ports:
+            plan.append(("in", name))
+        elif prm.default is not prm.empty:
+            continue
+        else:
+            raise TypeError(f"{what}: argument '{name}' is neither an input port ({ports}) "
+                            f"nor a state ({states})")
+    return plan

@@ -1,0 +1,414 @@
+"""The graph a user builds: blocks, subgraphs, connections, exposed ports, probes.
+
+A :class:`Graph` is a model, not a simulator (after Nengo): editing it is cheap and checked,
+``build()`` compiles it into a :class:`~cpgflow.runtime.scheduler.Simulator`. It round-trips with
+YAML: ``Graph.load(path).save(path2)`` writes the same graph back.
+"""
+from __future__ import annotations
+
+import copy
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from pydantic import ValidationError
+
+from .block import Block
+from .errors import GraphError, Location
+from .model import NAME_PATTERN, RESERVED, BlockSpec, GraphSpec, InputSpec
+from .registry import resolve, type_path
+from .yamlio import Positions, dump_yaml, load_yaml, load_yaml_file, write_atomic
+
+SHIPPED_GRAPHS = Path(__file__).resolve().parent.parent / "graphs"
+
+
+def shipped_graphs_dir() -> Path:
+    """Where the graph files installed with cpgflow live (found from any working directory)."""
+    import cpgflow.graphs
+    return Path(next(iter(cpgflow.graphs.__path__)))
+
+
+@dataclass
+class Node:
+    """A block of a graph: a leaf block type with params, or a subgraph with overrides."""
+
+    name: str
+    type: str | None = None
+    params: dict[str, Any] = field(default_factory=dict)
+    inputs: dict[str, str] = field(default_factory=dict)
+    rate: int = 1
+    doc: str | None = None
+    graph: "Graph | None" = None
+    graph_file: str | None = None
+    pos: Positions | None = None
+    path: tuple = ()
+
+    @property
+    def is_subgraph(self) -> bool:
+        return self.graph is not None
+
+    def where(self, *sub: Any, key: bool = False) -> Location | None:
+        """Location of this node's entry (or a field of it) in its graph file."""
+        if self.pos is None:
+            return None
+        return self.pos.at(self.path + sub, key=key)
+
+    def block_class(self) -> type[Block]:
+        try:
+            return resolve(self.type)
+        except GraphError as exc:
+            raise GraphError(exc.message, self.where("type")) from None
+
+
+def parse_ref(ref: str) -> tuple[str, str]:
+    """'a.b.port' -> ('a.b', 'port')."""
+    head, _, port = ref.rpartition(".")
+    if not head:
+        raise GraphError(f"'{ref}' is not a 'block.port' reference")
+    return head, port
+
+
+class Graph:
+    """A block diagram. Build it in code or load it from YAML; ``build()`` to run it."""
+
+    def __init__(self, name: str | None = None, doc: str | None = None, dt: float | None = None):
+        self.name = name
+        self.doc = doc
+        self.dt = dt
+        self.nodes: dict[str, Node] = {}
+        self.inputs: dict[str, InputSpec] = {}
+        self.outputs: dict[str, str] = {}
+        self.probes: list[str] = []
+        self.source: Path | None = None
+        self.pos: Positions | None = None
+
+    # ----- loading ----------------------------------------------------------------------------
+    @classmethod
+    def load(cls, path: str | Path) -> "Graph":
+        """Load a graph file; a bare name like ``amos_wd06.yaml`` also finds the shipped graphs."""
+        p = Path(path)
+        if not p.exists() and not p.is_absolute() and (shipped_graphs_dir() / p).exists():
+            p = shipped_graphs_dir() / p
+        data, pos = load_yaml_file(p)
+        return cls.from_data(data, pos, p)
+
+    @classmethod
+    def from_yaml(cls, text: str, file: str = "<string>", base: Path | None = None) -> "Graph":
+        data, pos = load_yaml(text, file)
+        return cls.from_data(data, pos, (base or Path.cwd()) / file)
+
+    @classmethod
+    def from_data(cls, data: Any, pos: Positions, path: Path, _stack: tuple = ()) -> "Graph":
+        if not isinstance(data, dict):
+            raise GraphError("a graph file must be a mapping with 'blocks:'", pos.at(()))
+        try:
+            spec = GraphSpec.model_validate(data)
+        except ValidationError as exc:
+            raise _spec_error(exc, pos) from None
+        g = cls(spec.name, spec.doc, spec.dt)
+        g.source, g.pos = path, pos
+        for name, ispec in spec.inputs.items():
+            _check_name(name, pos.at(("inputs", name), key=True), "graph input")
+            g.inputs[name] = ispec or InputSpec()
+        for name, bspec in spec.blocks.items():
+            _check_name(name, pos.at(("blocks", name), key=True), "block")
+            node = Node(name, bspec.type, dict(bspec.params), dict(bspec.inputs), bspec.rate,
+                        bspec.doc, pos=pos, path=("blocks", name))
+            if bspec.graph is not None:
+                node.graph_file = bspec.graph
+                node.graph = _load_subgraph(bspec.graph, path, node, _stack + (path.resolve(),))
+            g.nodes[name] = node
+        g.outputs = dict(spec.outputs)
+        g.probes = list(spec.probes)
+        return g
+
+    # ----- editing ----------------------------------------------------------------------------
+    def add(self, name: str, block: str | type[Block] | Block, params: dict[str, Any] | None = None,
+            inputs: dict[str, str] | None = None, rate: int = 1, doc: str | None = None) -> "Graph":
+        """Add a block by type name, class or instance; ``inputs`` maps port -> 'src.port'."""
+        _check_name(name, None, "block")
+        if name in self.nodes:
+            raise GraphError(f"duplicate block name '{name}'")
+        type_name, params = _type_and_params(block, params)
+        node = Node(name, type_name, params, dict(inputs or {}), int(rate), doc)
+        node.block_class().validate_params(node.params)
+        self.nodes[name] = node
+        return self
+
+    def add_subgraph(self, name: str, graph: "Graph | str | Path", params: dict[str, Any] | None = None,
+                     inputs: dict[str, str] | None = None) -> "Graph":
+        """Use another graph as a block; its exposed inputs and outputs become its ports."""
+        _check_name(name, None, "block")
+        if name in self.nodes:
+            raise GraphError(f"duplicate block name '{name}'")
+        file = None
+        if not isinstance(graph, Graph):
+            file = str(graph)
+            graph = Graph.load(graph)
+        elif graph.source is not None:
+            file = str(graph.source)
+        self.nodes[name] = Node(name, None, dict(params or {}), dict(inputs or {}), 1,
+                                graph=graph, graph_file=file)
+        return self
+
+    def remove(self, name: str) -> "Graph":
+        """Remove a block and every connection to or from it."""
+        self._node(name)
+        del self.nodes[name]
+        for node in self.nodes.values():
+            for port, ref in list(node.inputs.items()):
+                if parse_ref(ref)[0] == name:
+                    del node.inputs[port]
+        self.outputs = {k: v for k, v in self.outputs.items() if parse_ref(v)[0] != name}
+        self.probes = [p for p in self.probes if not p.startswith(name + ".")]
+        return self
+
+    def connect(self, src: str, dst: str) -> "Graph":
+        """Connect output ``src`` ('block.port' or 'inputs.NAME') to input ``dst`` ('block.port')."""
+        node_name, port = parse_ref(dst)
+        src_node, _ = parse_ref(src)
+        if src_node != "inputs":
+            self._node(src_node)
+        node = self._node(node_name)
+        if port in node.inputs:
+            raise GraphError(f"{dst} is already driven by {node.inputs[port]}; disconnect it first")
+        node.inputs[port] = src
+        return self
+
+    def disconnect(self, dst: str) -> "Graph":
+        node_name, port = parse_ref(dst)
+        node = self._node(node_name)
+        if port not in node.inputs:
+            raise GraphError(f"{dst} is not connected")
+        del node.inputs[port]
+        return self
+
+    def set_param(self, target: str, value: Any) -> "Graph":
+        """Set 'block.param' (or 'sub.block.param' inside a subgraph, kept as an override)."""
+        node_name, _, rest = target.partition(".")
+        if not rest:
+            raise GraphError(f"'{target}' is not 'block.param'")
+        node = self._node(node_name)
+        if node.is_subgraph:
+            node.graph.find_block(rest.rpartition(".")[0])  # raises on unknown member
+            node.params[rest] = value
+            return self
+        trial = {**node.params, rest: value}
+        node.block_class().validate_params(trial)
+        node.params = trial
+        return self
+
+    def replace(self, name: str, block: str | type[Block] | Block,
+                params: dict[str, Any] | None = None) -> "Graph":
+        """Swap a block for another type with compatible ports; connections are kept."""
+        old = self._node(name)
+        type_name, params = _type_and_params(block, params)
+        new = Node(name, type_name, params, dict(old.inputs), old.rate, old.doc)
+        new_block = new.block_class()(**params)
+        new_in = {p.name: p for p in new_block.input_ports()}
+        new_out = {p.name: p for p in new_block.output_ports()}
+        old_block = None if old.is_subgraph else old.block_class()(**old.params)
+        for port in old.inputs:
+            if port not in new_in:
+                raise GraphError(f"cannot replace '{name}' by {type_name}: it has no input '{port}' "
+                                 f"(driven by {old.inputs[port]}); it has {sorted(new_in)}")
+        for consumer, port, ref in self._consumers(name):
+            out = parse_ref(ref)[1]
+            if out not in new_out:
+                raise GraphError(f"cannot replace '{name}' by {type_name}: it has no output '{out}' "
+                                 f"(read by {consumer}.{port}); it has {sorted(new_out)}")
+            if old_block is not None:
+                was = {p.name: p for p in old_block.output_ports()}.get(out)
+                now = new_out[out]
+                if was is not None and (was.dtype, was.shape) != (now.dtype, now.shape):
+                    raise GraphError(f"cannot replace '{name}' by {type_name}: output '{out}' is "
+                                     f"{now.type_str}, {consumer}.{port} reads {was.type_str}")
+        self.nodes[name] = new
+        return self
+
+    def probe(self, *refs: str) -> "Graph":
+        """Record these ports ('block.port', 'sub.block.port') in every run."""
+        for ref in refs:
+            if ref not in self.probes:
+                self.probes.append(ref)
+        return self
+
+    # ----- queries ----------------------------------------------------------------------------
+    def _node(self, name: str) -> Node:
+        try:
+            return self.nodes[name]
+        except KeyError:
+            import difflib
+            close = difflib.get_close_matches(name, list(self.nodes), n=1)
+            hint = f" — did you mean '{close[0]}'?" if close else ""
+            raise GraphError(f"no block named '{name}' in graph '{self.label}'{hint}") from None
+
+    def find_block(self, path: str) -> Node:
+        """The node at a dotted path through subgraphs ('post.hyst')."""
+        head, _, rest = path.partition(".")
+        node = self._node(head)
+        if rest:
+            if not node.is_subgraph:
+                raise GraphError(f"'{head}' is a block, not a subgraph (in '{path}')")
+            return node.graph.find_block(rest)
+        return node
+
+    def _consumers(self, name: str):
+        for node in self.nodes.values():
+            for port, ref in node.inputs.items():
+                if parse_ref(ref)[0] == name:
+                    yield node.name, port, ref
+
+    @property
+    def label(self) -> str:
+        return self.name or (self.source.name if self.source else "graph")
+
+    def copy(self) -> "Graph":
+        return copy.deepcopy(self)
+
+    # ----- saving -----------------------------------------------------------------------------
+    def to_dict(self) -> dict[str, Any]:
+        out: dict[str, Any] = {}
+        if self.name:
+            out["name"] = self.name
+        if self.doc:
+            out["doc"] = self.doc
+        if self.dt is not None:
+            out["dt"] = self.dt
+        if self.inputs:
+            out["inputs"] = {k: (v.model_dump(exclude_none=True) or None) for k, v in self.inputs.items()}
+        if self.outputs:
+            out["outputs"] = dict(self.outputs)
+        blocks: dict[str, Any] = {}
+        for name, node in self.nodes.items():
+            entry: dict[str, Any] = {}
+            if node.is_subgraph:
+                entry["graph"] = node.graph_file or "<unsaved subgraph>"
+            else:
+                entry["type"] = node.type
+            if node.params:
+                entry["params"] = _plain(node.params)
+            if node.inputs:
+                entry["inputs"] = dict(node.inputs)
+            if node.rate != 1:
+                entry["rate"] = node.rate
+            if node.doc:
+                entry["doc"] = node.doc
+            blocks[name] = entry
+        out["blocks"] = blocks
+        if self.probes:
+            out["probes"] = list(self.probes)
+        return out
+
+    def to_yaml(self) -> str:
+        return dump_yaml(self.to_dict())
+
+    def save(self, path: str | Path) -> None:
+        """Write the graph as YAML, atomically. Subgraphs stay references to their files."""
+        path = Path(path)
+        for node in self.nodes.values():
+            if node.is_subgraph and node.graph_file is None:
+                raise GraphError(f"subgraph '{node.name}' was built in code: save it to a file "
+                                 f"and add it by path before saving this graph")
+        if self.source is not None:
+            # keep subgraph references valid relative to the new location
+            for node in self.nodes.values():
+                if node.is_subgraph and node.graph.source is not None:
+                    node.graph_file = _relpath(node.graph.source, path.parent)
+        write_atomic(path, self.to_yaml())
+        self.source = path
+
+    # ----- running ----------------------------------------------------------------------------
+    def validate(self):
+        """Check the whole graph (types, ports, loops); return the flat graph the scheduler runs."""
+        from .flatten import flatten
+        return flatten(self)
+
+    def build(self, batch: int = 1, seed: int = 0, mode: str | None = None, probes: list[str] | None = None):
+        """Compile into a simulator running ``batch`` independent instances."""
+        from .scheduler import Simulator
+        return Simulator(self, batch=batch, seed=seed, mode=mode, probes=probes)
+
+    def draw(self, path: str | Path) -> Path:
+        """Write the wiring diagram; the format follows the suffix (.svg .png .dot .mmd)."""
+        from .draw import draw
+        return draw(self, path)
+
+    def _repr_svg_(self) -> str:
+        from .draw import to_svg
+        return to_svg(self)
+
+    def __repr__(self) -> str:
+        return f"Graph({self.label!r}, {len(self.nodes)} blocks)"
+
+
+def _relpath(target: Path, base: Path) -> str:
+    import os
+    try:
+        return os.path.relpath(Path(target).resolve(), Path(base).resolve())
+    except ValueError:
+        return str(Path(target).resolve())
+
+
+def _plain(value: Any) -> Any:
+    import numpy as np
+    if isinstance(value, dict):
+        return {k: _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, np.generic):
+        return value.item()
+    return value
+
+
+def _type_and_params(block: str | type[Block] | Block, params: dict[str, Any] | None):
+    if isinstance(block, Block):
+        if params:
+            raise GraphError("pass parameters either in the block instance or in params=, not both")
+        return type_path(type(block)), block.explicit_params()
+    if isinstance(block, type) and issubclass(block, Block):
+        return type_path(block), dict(params or {})
+    if isinstance(block, str):
+        resolve(block)
+        return block, dict(params or {})
+    raise GraphError(f"expected a block type name, Block class or instance, got {block!r}")
+
+
+def _check_name(name: Any, where: Location | None, what: str) -> None:
+    if not isinstance(name, str) or not re.match(NAME_PATTERN, name):
+        raise GraphError(f"{what} name {name!r} must be an identifier (letters, digits, '_')", where)
+    if name in RESERVED:
+        raise GraphError(f"'{name}' is reserved (sources 'inputs.NAME' name the graph's inputs)", where)
+
+
+def _load_subgraph(file: str, including: Path, node: Node, stack: tuple) -> Graph:
+    candidates = [including.parent / file, shipped_graphs_dir() / file]
+    for cand in candidates:
+        if cand.exists():
+            if cand.resolve() in stack:
+                chain = " -> ".join(p.name for p in stack + (cand.resolve(),))
+                raise GraphError(f"subgraph include cycle: {chain}", node.where("graph"))
+            data, pos = load_yaml_file(cand)
+            return Graph.from_data(data, pos, cand, stack)
+    raise GraphError(f"subgraph file '{file}' not found (looked in {including.parent} and the "
+                     f"shipped graphs)", node.where("graph"))
+
+
+def _spec_error(exc: ValidationError, pos: Positions) -> GraphError:
+    from .errors import ErrorList
+    errors = []
+    for err in exc.errors():
+        loc = tuple(err["loc"])
+        # pydantic appends union/model tags to locations; keep the document path only
+        path = tuple(p for p in loc if not (isinstance(p, str) and p in ("InputSpec", "none")))
+        what = ".".join(str(p) for p in path) or "graph"
+        if err["type"] == "extra_forbidden":
+            errors.append(GraphError(f"unknown field '{path[-1]}' in {'.'.join(map(str, path[:-1])) or 'graph'}",
+                                     pos.at(path, key=True)))
+        else:
+            msg = err["msg"].removeprefix("Value error, ")
+            errors.append(GraphError(f"{what}: {msg}", pos.at(path)))
+    return errors[0] if len(errors) == 1 else ErrorList(errors)

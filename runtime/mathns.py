@@ -1,0 +1,64 @@
+"""The maths a block's ``output``/``update`` uses through ``self.m``, in the two execution modes.
+
+``single`` (batch 1, no batch axis, plain scalars) and ``batched`` (numpy arrays with a leading
+batch axis) must give bit-identical values. ``+ - * /`` are exact IEEE operations either way, but
+``math.tanh`` and ``numpy.tanh`` differ in the last bit for a quarter of all inputs, which a chaotic
+map amplifies within a few dozen ticks. So both modes call numpy's kernels for every transcendental
+function; the single mode just skips array construction where it can.
+"""
+from __future__ import annotations
+
+from types import SimpleNamespace
+
+import numpy as np
+
+_TRANSCENDENTAL = ("tanh", "exp", "log", "sin", "cos", "arctan2", "sqrt", "power", "expm1", "log1p")
+
+
+def _sigmoid(a):
+    return 1.0 / (1.0 + np.exp(-a))
+
+
+def _where_single(cond, a, b):
+    if isinstance(cond, np.ndarray):
+        return np.where(cond, a, b)
+    return a if cond else b
+
+
+batched = SimpleNamespace(
+    **{name: getattr(np, name) for name in _TRANSCENDENTAL},
+    sigmoid=_sigmoid,
+    where=np.where,
+    clip=np.clip,
+    abs=np.abs,
+    maximum=np.maximum,
+    minimum=np.minimum,
+    floor=np.floor,
+    sign=np.sign,
+    any=lambda a: np.any(a, axis=-1),
+    all=lambda a: np.all(a, axis=-1),
+    sum=lambda a: np.sum(a, axis=-1),
+    stack=lambda xs: np.stack(xs, axis=-1),
+    zeros_like=np.zeros_like,
+    asarray=np.asarray,
+    name="batched",
+)
+
+single = SimpleNamespace(
+    **{name: getattr(np, name) for name in _TRANSCENDENTAL},
+    sigmoid=_sigmoid,
+    where=_where_single,
+    clip=np.clip,
+    abs=abs,
+    maximum=np.maximum,
+    minimum=np.minimum,
+    floor=np.floor,
+    sign=np.sign,
+    any=lambda a: np.any(a, axis=-1),
+    all=lambda a: np.all(a, axis=-1),
+    sum=lambda a: np.sum(a, axis=-1),
+    stack=lambda xs: np.stack(xs, axis=-1),
+    zeros_like=np.zeros_like,
+    asarray=np.asarray,
+    name="single",
+)

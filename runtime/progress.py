@@ -1,0 +1,39 @@
+"""A dependency-free progress bar on stderr (drawn only on a terminal or when forced)."""
+from __future__ import annotations
+
+import sys
+import time
+
+
+class Progress:
+    def __init__(self, total: int, label: str = "", enabled: bool = True, stream=None):
+        self.total, self.label = max(int(total), 1), label
+        self.stream = stream or sys.stderr
+        self.enabled = enabled
+        self.start = time.perf_counter()
+        self._last = -1.0
+
+    def update(self, done: int) -> None:
+        if not self.enabled:
+            return
+        now = time.perf_counter()
+        if done < self.total and now - self._last < 0.1:
+            return
+        self._last = now
+        frac = min(done / self.total, 1.0)
+        elapsed = now - self.start
+        eta = elapsed / frac - elapsed if frac > 0 else 0.0
+        bar = "#" * int(30 * frac) + "-" * (30 - int(30 * frac))
+        self.stream.write(f"\r{self.label} [{bar}] {100 * frac:5.1f}%  {done}/{self.total}  "
+                          f"{elapsed:6.1f}s elapsed, {eta:6.1f}s left ")
+        self.stream.flush()
+
+    def close(self) -> None:
+        if self.enabled:
+            self.stream.write("\n")
+            self.stream.flush()
+            self.enabled = False
+
+    @property
+    def elapsed(self) -> float:
+        return time.perf_counter() - self.start
