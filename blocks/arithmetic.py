@@ -1,6 +1,8 @@
 """Memoryless arithmetic: constants, gains, weighted sums, products (all direct feedthrough)."""
 from __future__ import annotations
 
+from typing import Literal
+
 from pydantic import BaseModel, Field, model_validator
 
 from cpgflow.runtime import Block, In, Out, register
@@ -16,14 +18,15 @@ class Constant(Block):
 
     class Params(_Shaped):
         value: float = Field(0.0, description="the output value")
+        dtype: Literal["float64", "int64", "bool"] = Field("float64", description="output dtype")
 
     def output_ports(self):
-        return (Out("y", shape=tuple(self.shape), doc="the constant"),)
+        return (Out("y", self.dtype, tuple(self.shape), doc="the constant"),)
 
     def configure(self):
         import numpy as np
-        v = np.full(tuple(self.shape), self.value)
-        self._v = float(v) if not self.shape else v
+        v = np.full(tuple(self.shape), self.value, dtype=self.dtype)
+        self._v = v.item() if not self.shape else v
 
     def output(self):
         # batched consumers broadcast a per-instance constant over the batch axis

@@ -43,6 +43,7 @@ class Node:
     graph_file: str | None = None
     pos: Positions | None = None
     path: tuple = ()
+    cls: type[Block] | None = None  # set when added in code (the class may not be importable)
 
     @property
     def is_subgraph(self) -> bool:
@@ -55,6 +56,8 @@ class Node:
         return self.pos.at(self.path + sub, key=key)
 
     def block_class(self) -> type[Block]:
+        if self.cls is not None:
+            return self.cls
         try:
             return resolve(self.type)
         except GraphError as exc:
@@ -131,7 +134,7 @@ class Graph:
         if name in self.nodes:
             raise GraphError(f"duplicate block name '{name}'")
         type_name, params = _type_and_params(block, params)
-        node = Node(name, type_name, params, dict(inputs or {}), int(rate), doc)
+        node = Node(name, type_name, params, dict(inputs or {}), int(rate), doc, cls=_class_of(block))
         node.block_class().validate_params(node.params)
         self.nodes[name] = node
         return self
@@ -204,7 +207,7 @@ class Graph:
         """Swap a block for another type with compatible ports; connections are kept."""
         old = self._node(name)
         type_name, params = _type_and_params(block, params)
-        new = Node(name, type_name, params, dict(old.inputs), old.rate, old.doc)
+        new = Node(name, type_name, params, dict(old.inputs), old.rate, old.doc, cls=_class_of(block))
         new_block = new.block_class()(**params)
         new_in = {p.name: p for p in new_block.input_ports()}
         new_out = {p.name: p for p in new_block.output_ports()}
@@ -362,6 +365,14 @@ def _plain(value: Any) -> Any:
     if isinstance(value, np.generic):
         return value.item()
     return value
+
+
+def _class_of(block: Any) -> type[Block] | None:
+    if isinstance(block, Block):
+        return type(block)
+    if isinstance(block, type) and issubclass(block, Block):
+        return block
+    return None
 
 
 def _type_and_params(block: str | type[Block] | Block, params: dict[str, Any] | None):

@@ -57,10 +57,11 @@ def block_order(flat: FlatGraph) -> list[str]:
         return list(nx.lexicographical_topological_sort(g, key=list(flat.blocks).index))
     except nx.NetworkXUnfeasible:
         cycle = nx.find_cycle(g)
-        raise GraphError(_loop_message(flat, cycle)) from None
+        message, (dst, port) = _loop_message(flat, cycle)
+        raise GraphError(message, flat.blocks[dst].node.where("inputs", port)) from None
 
 
-def _loop_message(flat: FlatGraph, cycle: list[tuple[str, str]]) -> str:
+def _loop_message(flat: FlatGraph, cycle: list[tuple[str, str]]) -> tuple[str, tuple[str, str]]:
     lines = ["algebraic loop: every block on this cycle computes its output from its input "
              "in the same tick, so no order can evaluate it:"]
     g_edges = []
@@ -78,7 +79,7 @@ def _loop_message(flat: FlatGraph, cycle: list[tuple[str, str]]) -> str:
     a, out, b, inp = g_edges[0]
     lines.append(f"break it by inserting a UnitDelay (or a neuron block, which has no direct "
                  f"feedthrough) on one of these connections, e.g. between {a}.{out} and {b}.{inp}")
-    return "\n".join(lines)
+    return "\n".join(lines), (b, inp)
 
 
 def _seed_for(seed: int, name: str) -> np.random.Generator:
@@ -363,21 +364,21 @@ class Simulator:
     def replace(self, name: str, block: Any, params: dict[str, Any] | None = None) -> None:
         """Swap a block (see :meth:`Graph.replace`); every other block keeps its state."""
         self.graph.replace(name, block, params)
-        self._rebuild()
+        self._rebuild(fresh={name})
 
     def set_param(self, target: str, value: Any) -> None:
         """Change a parameter between runs; the states are kept."""
         self.graph.set_param(target, value)
         self._rebuild()
 
-    def _rebuild(self) -> None:
+    def _rebuild(self, fresh: set[str] = frozenset()) -> None:
         old_state, t = self.state, self.t
         old_held = dict(zip(self._held_keys, self._H))
         self._compile()
         self.reset()
         self.t = t
         keep = {b: s for b, s in old_state.items()
-                if b in self.blocks and set(s) == {x.name for x in self.blocks[b].state_vars()}
+                if b in self.blocks and b not in fresh and set(s) == {x.name for x in self.blocks[b].state_vars()}
                 and all(s[x.name].shape == (self.batch, *x.shape) for x in self.blocks[b].state_vars())}
         self.set_state(keep)
         self._H = [old_held.get(k, h) for k, h in zip(self._held_keys, self._H)]

@@ -1,0 +1,4 @@
+blocks:
+  drive:
+    type: Constant
+    prams: {value: 1.0}

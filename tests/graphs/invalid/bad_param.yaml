@@ -1,0 +1,5 @@
+blocks:
+  drive:
+    type: Constant
+    params:
+      value: fast

@@ -1,0 +1,3 @@
+blocks:
+  pair:
+    graph: no_such_file.yaml

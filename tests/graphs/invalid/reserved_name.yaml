@@ -1,0 +1,2 @@
+blocks:
+  inputs: {type: Constant}

@@ -1,0 +1,3 @@
+blocks:
+  pair:
+    graph: ../valid/neuron_pair.yaml

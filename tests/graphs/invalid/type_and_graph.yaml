@@ -1,0 +1,4 @@
+blocks:
+  drive:
+    type: Constant
+    graph: ../valid/neuron_pair.yaml

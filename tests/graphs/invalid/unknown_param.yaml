@@ -1,0 +1,4 @@
+blocks:
+  drive:
+    type: Constant
+    params: {valeu: 1.0}

@@ -1,0 +1,5 @@
+blocks:
+  drive: {type: Constant}
+  neuron:
+    type: TanhNeuron
+    inputs: {x: drive.out}

@@ -1,0 +1,5 @@
+blocks:
+  drive: {type: Constant}
+  neuron:
+    type: TanhNeurom
+    inputs: {x: drive.y}

@@ -1,0 +1,53 @@
+"""The corpus of graph files: every valid one loads and runs, every invalid one fails with its
+exact message and location (tests/graphs/invalid/NAME.expected), exit code 2, no traceback."""
+from pathlib import Path
+
+import pytest
+
+from cpgflow.runtime import Graph
+from cpgflow.runtime.cli import main
+
+from conftest import GRAPHS
+
+INVALID = sorted((GRAPHS / "invalid").glob("*.yaml"))
+VALID = sorted((GRAPHS / "valid").glob("*.yaml"))
+
+
+@pytest.mark.parametrize("path", INVALID, ids=[p.stem for p in INVALID])
+def test_invalid_graph_reports_exact_error(path: Path, monkeypatch, capsys):
+    monkeypatch.chdir(path.parent)
+    code = main(["validate", path.name])
+    err = capsys.readouterr().err
+    assert code == 2
+    assert "Traceback" not in err
+    assert err == path.with_suffix(".expected").read_text()
+
+
+def test_every_invalid_file_has_an_expected_message():
+    assert len(INVALID) >= 20
+    assert all(p.with_suffix(".expected").exists() for p in INVALID)
+
+
+@pytest.mark.parametrize("path", VALID, ids=[p.stem for p in VALID])
+def test_valid_graph_validates_and_runs(path: Path, capsys):
+    assert main(["validate", str(path)]) == 0
+    graph = Graph.load(path)
+    sim = graph.build()
+    sim.run(10, inputs={n: 0.1 for n, spec in graph.inputs.items() if spec.default is None})
+    assert sim.t == 10
+
+
+def test_error_names_line_and_column_of_the_bad_value(tmp_path):
+    f = tmp_path / "g.yaml"
+    f.write_text("blocks:\n  a: {type: Constant}\n  b:\n    type: TanhNeuron\n    inputs: {x: a.nope}\n")
+    with pytest.raises(Exception) as info:
+        Graph.load(f).validate()
+    assert str(info.value).startswith(f"{f}:5:17: 'a.nope': Constant block 'a' has no output 'nope'")
+
+
+def test_schema_describes_the_format(capsys):
+    import json
+    assert main(["schema"]) == 0
+    schema = json.loads(capsys.readouterr().out)
+    assert schema["title"] == "cpgflow graph"
+    assert {"blocks", "inputs", "outputs", "probes"} <= set(schema["properties"])
