@@ -101,13 +101,24 @@ def cmd_run(args) -> int:
 
 
 def main_job(args) -> int:
-    """`cpgflow run` without a graph: the project's main job."""
+    """`cpgflow run` without a graph: the project's main job (the paper's Fig. 2, for now)."""
     from cpgflow.experiments import load_all
     exps = load_all()
-    if "fig2" not in exps:
+    names = [n for n in ("fig2a", "fig2b", "fig2c") if n in exps]
+    if not names:
         raise CpgflowError("no graph given (usage: cpgflow run GRAPH --ticks N)")
-    ns = argparse.Namespace(out=Path(args.out or "runs/fig2"), quiet=args.quiet)
-    return exps["fig2"].run(ns)
+    out = Path(args.out or "runs/main")
+    for name in names:
+        parser = argparse.ArgumentParser(prog=f"cpgflow experiment {name}")
+        exps[name].add_arguments(parser)
+        ns = parser.parse_args([])
+        ns.out, ns.quiet = out / name, args.quiet
+        start = time.perf_counter()
+        code = exps[name].run(ns)
+        if code:
+            return code
+        print(f"{name}: {time.perf_counter() - start:.1f} s -> {ns.out}")
+    return 0
 
 
 def cmd_schema(args) -> int:
@@ -127,7 +138,8 @@ def cmd_blocks(args) -> int:
                     "inputs": [], "outputs": [], "states": [], "feedthrough": [],
                     "note": "ports depend on required parameters"}
         info["params"] = {k: {"type": _type_name(f.annotation),
-                              **({"default": f.default} if not f.is_required() else {"required": True}),
+                              **({"default": f.get_default(call_default_factory=True)}
+                                 if not f.is_required() else {"required": True}),
                               **({"doc": f.description} if f.description else {})}
                           for k, f in cls.Params.model_fields.items()}
         rows.append(info)
@@ -138,6 +150,8 @@ def cmd_blocks(args) -> int:
         if args.names and info["type"] not in args.names:
             continue
         print(f"{info['type']}: {info['doc']}")
+        if info.get("note"):
+            print(f"  ({info['note']})")
         for label, key in (("inputs", "inputs"), ("outputs", "outputs")):
             ports = ", ".join(f"{p['name']}: {p['type']}" + (f" [{p['unit']}]" if p.get("unit") else "")
                               for p in info[key]) or "-"
@@ -145,6 +159,8 @@ def cmd_blocks(args) -> int:
         params = ", ".join(f"{k}: {v['type']}" + (f" = {v['default']!r}" if "default" in v else "")
                            for k, v in info["params"].items()) or "-"
         print(f"  {'params':8s} {params}")
+        if info.get("states"):
+            print(f"  {'states':8s} {', '.join(info['states'])}")
         if info.get("feedthrough"):
             print(f"  {'feedthrough':8s} {', '.join(info['feedthrough'])}")
     return 0
