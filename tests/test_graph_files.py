@@ -51,3 +51,18 @@ def test_schema_describes_the_format(capsys):
     schema = json.loads(capsys.readouterr().out)
     assert schema["title"] == "cpgflow graph"
     assert {"blocks", "inputs", "outputs", "probes"} <= set(schema["properties"])
+
+
+def test_shipped_graphs_are_found_from_any_directory(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    g = Graph.load("recurrent_loop.yaml")
+    assert g.label == "recurrent_loop"
+    assert g.build().run(3).ticks == 3
+
+
+def test_every_shipped_graph_validates(capsys):
+    from cpgflow.runtime.graph import shipped_graphs_dir
+    files = sorted(shipped_graphs_dir().glob("*.yaml"))
+    assert files
+    for f in files:
+        assert main(["validate", str(f)]) == 0, f
