@@ -14,7 +14,8 @@ A block *declares* everything before the first tick (after Drake's LeafSystem):
 
 ``output`` and ``update`` name their arguments after ports and states; the scheduler binds them
 once at build time and calls them positionally. They must not mutate their inputs (a block may
-update its own array states in place). They are written once for both execution modes: with the
+update its own array states in place). An input value may be a view of the caller's buffer (a
+graph input row, another block's state): a block that keeps an input as state keeps a copy. They are written once for both execution modes: with the
 batch axis (numpy arrays of shape ``(B, *shape)``) and without it (batch 1, plain scalars), so
 index trailing axes with ``...`` and use ``self.m`` for maths (``self.m.tanh``, ``self.m.where``):
 both modes then compute bit-identical values.

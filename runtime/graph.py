@@ -139,6 +139,25 @@ class Graph:
         self.nodes[name] = node
         return self
 
+    def add_input(self, name: str, dtype: str | None = None, shape: list[int] | None = None,
+                  default: Any = None, unit: str | None = None, doc: str | None = None) -> "Graph":
+        """Declare an input of the graph itself; blocks read it as 'inputs.NAME'."""
+        _check_name(name, None, "graph input")
+        if name in self.inputs:
+            raise GraphError(f"duplicate graph input '{name}'")
+        try:
+            self.inputs[name] = InputSpec(dtype=dtype, shape=shape, default=default, unit=unit, doc=doc)
+        except ValidationError as exc:
+            raise GraphError(f"graph input '{name}': {exc.errors()[0]['msg']}") from None
+        return self
+
+    def add_output(self, name: str, source: str) -> "Graph":
+        """Expose 'block.port' as an output of the graph (a port when used as a subgraph)."""
+        _check_name(name, None, "graph output")
+        parse_ref(source)
+        self.outputs[name] = source
+        return self
+
     def add_subgraph(self, name: str, graph: "Graph | str | Path", params: dict[str, Any] | None = None,
                      inputs: dict[str, str] | None = None) -> "Graph":
         """Use another graph as a block; its exposed inputs and outputs become its ports."""

@@ -41,6 +41,7 @@ batched = SimpleNamespace(
     stack=lambda xs: np.stack(xs, axis=-1),
     zeros_like=np.zeros_like,
     asarray=np.asarray,
+    any_instance=lambda a: bool(np.any(a)),  # does any instance meet a per-instance condition?
     name="batched",
 )
 
@@ -60,5 +61,6 @@ single = SimpleNamespace(
     stack=lambda xs: np.stack(xs, axis=-1),
     zeros_like=np.zeros_like,
     asarray=np.asarray,
+    any_instance=bool,
     name="single",
 )

@@ -15,7 +15,7 @@ input of the graph itself)::
 from __future__ import annotations
 
 import json
-from typing import Any
+from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
@@ -28,7 +28,8 @@ class InputSpec(BaseModel):
     """An input of the graph itself: fed by the including graph, or by ``run(inputs=...)``."""
 
     model_config = ConfigDict(extra="forbid")
-    dtype: str | None = Field(None, description="float64, int64 or bool; inferred from consumers if omitted")
+    dtype: Literal["float64", "int64", "bool"] | None = Field(
+        None, description="float64, int64 or bool; inferred from consumers if omitted")
     shape: list[int] | None = Field(None, description="per-instance shape; inferred if omitted")
     default: Any = Field(None, description="value used when nothing drives this input")
     unit: str | None = None

@@ -1,4 +1,4 @@
-"""A dependency-free progress bar on stderr (drawn only on a terminal or when forced)."""
+"""A dependency-free progress bar on stderr; ``enabled=False`` (the CLI's ``--quiet``) silences it."""
 from __future__ import annotations
 
 import sys

@@ -230,7 +230,7 @@ class Simulator:
                 rec_lines.append(f"ra{i}({expr})")
             else:
                 rec_lines.append(f"r{i}[k] = {expr}")
-        body += rec_lines
+        n_pre = len(body)
 
         # phase 4: state updates; a block whose states are read by a later update goes first
         stateful = [n for n in names if self.blocks[n].state_vars()]
@@ -271,35 +271,44 @@ class Simulator:
                 assigns += guarded(fb, [f"{t} = {n}" for t, n in zip(targets, tmps)])
         body += assigns
 
-        # the generated function
+        # the generated functions: with the probes, and without them for unrecorded runs
         n_s, n_h, n_u = len(self._state_keys), len(self._held_keys), len(self._inputs_used)
         held_vars = [var[k].expr for k in self._held_keys]
-        src = ["def _plan(t0, k0, n, S, H, U, R):"]
-        if n_s:
-            src.append(f"    {', '.join(f's{i}' for i in range(n_s))}, = S")
-        if n_h:
-            src.append(f"    {', '.join(held_vars)}, = H")
-        for i in range(n_u):
-            src.append(f"    u{i} = U[{i}]")
-        for i, key in enumerate(self._probe_keys):
-            if rec_lines[i].startswith("ra"):
-                src.append(f"    ra{i} = R[{i}].append")
-            else:
-                src.append(f"    r{i} = R[{i}]")
-        src.append("    for k in range(k0, k0 + n):")
-        if needs_t:
-            src.append("        t = t0 + k")
-        for i in range(n_u):
-            src.append(f"        x{i} = u{i}[k]")
-        src += ["        " + ln for ln in body] or ["        pass"]
-        if n_s:
-            src.append(f"    S[:] = [{', '.join(f's{i}' for i in range(n_s))}]")
-        if n_h:
-            src.append(f"    H[:] = [{', '.join(held_vars)}]")
-        self.source = "\n".join(src) + "\n"
-        code = compile(self.source, f"<cpgflow plan: {self.graph.label}>", "exec")
-        exec(code, env)
-        self._plan = env["_plan"]
+
+        def plan_source(record: bool) -> str:
+            src = ["def _plan(t0, k0, n, S, H, U, R):"]
+            if n_s:
+                src.append(f"    {', '.join(f's{i}' for i in range(n_s))}, = S")
+            if n_h:
+                src.append(f"    {', '.join(held_vars)}, = H")
+            for i in range(n_u):
+                src.append(f"    u{i} = U[{i}]")
+            for i in range(len(self._probe_keys) if record else 0):
+                if rec_lines[i].startswith("ra"):
+                    src.append(f"    ra{i} = R[{i}].append")
+                else:
+                    src.append(f"    r{i} = R[{i}]")
+            src.append("    for k in range(k0, k0 + n):")
+            if needs_t:
+                src.append("        t = t0 + k")
+            for i in range(n_u):
+                src.append(f"        x{i} = u{i}[k]")
+            lines = body[:n_pre] + (rec_lines if record else []) + body[n_pre:]
+            src += ["        " + ln for ln in lines] or ["        pass"]
+            if n_s:
+                src.append(f"    S[:] = [{', '.join(f's{i}' for i in range(n_s))}]")
+            if n_h:
+                src.append(f"    H[:] = [{', '.join(held_vars)}]")
+            return "\n".join(src) + "\n"
+
+        self._plans = {}
+        for record in (True, False):
+            source = plan_source(record)
+            scope = dict(env)
+            exec(compile(source, f"<cpgflow plan: {self.graph.label}>", "exec"), scope)
+            self._plans[record] = scope["_plan"]
+            if record:
+                self.source = source
 
     def _const_value(self, value: Any, port: Port) -> Any:
         arr = np.asarray(value, dtype=port.dtype)
@@ -385,18 +394,21 @@ class Simulator:
 
     # ----- running ----------------------------------------------------------------------------
     def run(self, ticks: int, inputs: dict[str, Any] | None = None, progress: bool | str = False,
-            chunk: int | None = None) -> Recording:
+            chunk: int | None = None, record: bool = True) -> Recording:
         """Advance ``ticks`` ticks; return the recording of the probed ports.
 
         ``inputs`` maps each graph input to an array of shape ``(ticks, batch, *shape)`` or
         ``(ticks, *shape)`` (the same for every instance), or to a constant.
-        If the run stops with an exception, the part recorded so far is kept in ``self.partial``.
+        ``record=False`` runs without the probes (a transient nobody looks at) and returns an
+        empty recording. If the run stops with an exception, the part recorded so far is kept in
+        ``self.partial``.
         """
         ticks = int(ticks)
         if ticks < 0:
             raise RunError(f"ticks must be >= 0, got {ticks}")
         U = self._prepare_inputs(inputs or {}, ticks)
-        R = self._alloc_records(ticks)
+        R = self._alloc_records(ticks) if record else []
+        plan = self._plans[bool(record)]
         t0 = self.t
         step = chunk or (max(1, ticks // 200) if progress else ticks)
         bar = Progress(ticks, label=progress if isinstance(progress, str) else "ticks",
@@ -406,7 +418,7 @@ class Simulator:
         try:
             while done < ticks:
                 n = min(step, ticks - done)
-                self._plan(t0, done, n, self._S, self._H, U, R)
+                plan(t0, done, n, self._S, self._H, U, R)
                 done += n
                 self.t = t0 + done
                 bar.update(done)
@@ -469,6 +481,8 @@ class Simulator:
         return R
 
     def _recording(self, R: list[Any], t0: int, n: int) -> Recording:
+        if not R and self._probe_keys:
+            return Recording(np.arange(t0, t0 + n), {}, self.graph.dt)
         data = {}
         for key, r in zip(self._probe_keys, R):
             port = self.flat.port_of(self.probe_sources[key])

@@ -243,3 +243,13 @@ def test_recording_round_trips_through_npz(tmp_path):
     assert back.dt == 0.037 and np.allclose(back.time, np.arange(20) * 0.037)
     for key in rec:
         assert back[key].shape == (20, 3) and np.array_equal(back[key], rec[key])
+
+
+def test_unrecorded_run_advances_the_same_and_records_nothing():
+    a, b = loop_graph().build(), loop_graph().build()
+    a.run(37, record=False)
+    b.run(37)
+    assert a.state == b.state
+    rec = a.run(5)
+    assert np.array_equal(rec["neuron.y"], b.run(5)["neuron.y"])
+    assert a.run(3, record=False).keys() == set()

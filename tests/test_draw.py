@@ -1,0 +1,237 @@
+"""Wiring diagrams: every format is written and readable, delays and subgraphs show, layouts hold."""
+import shutil
+import xml.etree.ElementTree as ET
+
+import matplotlib.image
+import pytest
+
+from cpgflow.runtime import Graph, GraphError
+from cpgflow.runtime.draw import DELAY_MARK, draw, to_svg
+
+SVG = "{http://www.w3.org/2000/svg}"
+
+INNER = """
+name: inner
+inputs: {x: {}}
+outputs: {y: g.y}
+blocks:
+  g: {type: Gain, params: {k: 0.5}, inputs: {u: inputs.x}}
+"""
+
+POST = """
+name: post
+inputs: {x: {}, bias: {default: 0.25}}
+outputs: {y: inner.y}
+blocks:
+  add: {type: Sum, params: {n: 2}, inputs: {in0: inputs.x, in1: inputs.bias}}
+  neuron: {type: TanhNeuron, inputs: {x: add.y}}
+  inner: {graph: inner.yaml, inputs: {x: neuron.y}}
+"""
+
+# a feedback loop closed by a UnitDelay, a nested subgraph, a slow block, a graph input and output
+LOOP = """
+name: loop
+inputs: {ext: {}}
+outputs: {out: post.y}
+blocks:
+  drive: {type: Constant, params: {value: 0.5}}
+  sum: {type: Sum, params: {n: 2}, inputs: {in0: drive.y, in1: delay.y}}
+  gain: {type: Gain, params: {k: 0.9}, inputs: {u: sum.y}}
+  delay: {type: UnitDelay, inputs: {u: gain.y}}
+  post: {graph: post.yaml, inputs: {x: gain.y}}
+  slow: {type: Gain, rate: 4, inputs: {u: inputs.ext}}
+"""
+
+ENGINES = ["builtin", pytest.param("graphviz", marks=pytest.mark.skipif(
+    shutil.which("dot") is None, reason="Graphviz dot is not installed"))]
+
+
+@pytest.fixture
+def loop(tmp_path):
+    (tmp_path / "post.yaml").write_text(POST)
+    (tmp_path / "inner.yaml").write_text(INNER)
+    return Graph.from_yaml(LOOP, "loop.yaml", base=tmp_path)
+
+
+def svg_boxes(svg: str, attr: str) -> dict[str, tuple[float, float, float, float]]:
+    """The outline (x0, y0, x1, y1) of every SVG group carrying ``attr``, by its value."""
+    out = {}
+    for g in ET.fromstring(svg).iter(f"{SVG}g"):
+        if attr in g.attrib:
+            r = g.find(f"{SVG}rect")
+            x, y = float(r.get("x")), float(r.get("y"))
+            out[g.get(attr)] = (x, y, x + float(r.get("width")), y + float(r.get("height")))
+    return out
+
+
+def svg_wire(svg: str, src: str, dst: str) -> ET.Element:
+    for g in ET.fromstring(svg).iter(f"{SVG}g"):
+        if g.get("data-from") == src and g.get("data-to") == dst:
+            return g
+    raise AssertionError(f"no wire {src} -> {dst} in the drawing")
+
+
+def overlap(a, b) -> bool:
+    return a[0] < b[2] and b[0] < a[2] and a[1] < b[3] and b[1] < a[3]
+
+
+def inside(a, b) -> bool:
+    return b[0] <= a[0] and b[1] <= a[1] and a[2] <= b[2] and a[3] <= b[3]
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_every_format_is_written_and_readable(loop, tmp_path, engine):
+    written = {s: draw(loop, tmp_path / f"loop{s}", engine=engine) for s in (".svg", ".png", ".dot", ".mmd")}
+    assert all(p == tmp_path / f"loop{s}" for s, p in written.items())
+
+    assert ET.parse(written[".svg"]).getroot().tag == f"{SVG}svg"
+    assert written[".png"].read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    pixels = matplotlib.image.imread(written[".png"])
+    assert pixels.shape[0] > 100 and pixels.shape[1] > 100
+    dot = written[".dot"].read_text(encoding="utf-8")
+    assert all(f'"{name}"' in dot for name in loop.validate().blocks)
+    assert "subgraph cluster_" in dot
+    mmd = written[".mmd"].read_text(encoding="utf-8")
+    assert mmd.startswith("flowchart") and "subgraph" in mmd
+
+
+def test_graph_draw_and_jupyter_use_the_same_drawing(loop, tmp_path, monkeypatch):
+    monkeypatch.setenv("CPGFLOW_DRAW_ENGINE", "builtin")
+    assert loop.draw(tmp_path / "loop.svg").read_text(encoding="utf-8") == loop._repr_svg_()
+
+
+def test_the_delay_wire_is_dashed_and_marked(loop, tmp_path):
+    dot = draw(loop, tmp_path / "loop.dot").read_text(encoding="utf-8")
+    feedback = next(line for line in dot.splitlines() if '"delay":o0:e -> "sum":i1:w' in line)
+    forward = next(line for line in dot.splitlines() if '"sum":o0:e -> "gain":i0:w' in line)
+    assert "style=dashed" in feedback and DELAY_MARK in feedback
+    assert "dashed" not in forward
+
+    svg = draw(loop, tmp_path / "loop.svg", engine="builtin").read_text(encoding="utf-8")
+    wire = svg_wire(svg, "delay.y", "sum.in1")
+    assert "delay" in wire.get("class").split()
+    assert wire.find(f"{SVG}path").get("stroke-dasharray")
+    assert DELAY_MARK in [t.text for t in wire.iter(f"{SVG}text")]
+    assert svg_wire(svg, "sum.y", "gain.u").find(f"{SVG}path").get("stroke-dasharray") is None
+    # a neuron's output is its state too: its wires carry the previous tick
+    assert svg_wire(svg, "post.neuron.y", "post.inner.g.u").find(f"{SVG}path").get("stroke-dasharray")
+
+    mmd = draw(loop, tmp_path / "loop.mmd").read_text(encoding="utf-8")
+    assert any("-.->" in line and DELAY_MARK in line and "y→in1" in line for line in mmd.splitlines())
+
+
+def test_blocks_show_type_ports_rate_and_constants(loop):
+    svg = to_svg(loop, engine="builtin")
+    texts = {g.get("data-block"): [t.text for t in g.iter(f"{SVG}text")]
+             for g in ET.fromstring(svg).iter(f"{SVG}g") if g.get("data-block")}
+    assert texts["sum"] == ["sum", "Sum", "in0", "in1", "y"]
+    assert "Gain · every 4 ticks" in texts["slow"]
+    # an input left to its default shows the value instead of a wire
+    assert "in1=0.25" in texts["post.add"]
+    terminals = {g.get("data-terminal") for g in ET.fromstring(svg).iter(f"{SVG}g") if g.get("data-terminal")}
+    assert terminals == {"inputs.ext", "outputs.out"}
+
+
+def test_builtin_layout_nests_clusters_without_overlap(loop):
+    svg = to_svg(loop, engine="builtin")
+    blocks, clusters = svg_boxes(svg, "data-block"), svg_boxes(svg, "data-cluster")
+    assert set(blocks) == set(loop.validate().blocks)
+    assert set(clusters) == {"post", "post.inner"}
+    assert "post (post)" in svg and "inner (inner)" in svg
+    check_layout(loop, svg)
+
+
+def check_layout(graph: Graph, svg: str) -> None:
+    """No two blocks overlap, each sits inside all its clusters, sibling clusters stay apart."""
+    flat = graph.validate()
+    blocks, clusters = svg_boxes(svg, "data-block"), svg_boxes(svg, "data-cluster")
+    names = sorted(blocks)
+    for i, a in enumerate(names):
+        for b in names[i + 1:]:
+            assert not overlap(blocks[a], blocks[b]), f"{a} and {b} overlap"
+    for name, fb in flat.blocks.items():
+        for c in clusters:
+            if fb.cluster == c or fb.cluster.startswith(c + "."):
+                assert inside(blocks[name], clusters[c]), f"{name} sticks out of cluster {c}"
+            else:
+                assert not overlap(blocks[name], clusters[c]), f"{name} overlaps cluster {c}"
+    for a in clusters:
+        for b in clusters:
+            nested = b.startswith(a + ".") or a.startswith(b + ".")
+            if a < b and not nested:
+                assert not overlap(clusters[a], clusters[b]), f"clusters {a} and {b} overlap"
+
+
+def test_unknown_suffix_names_the_supported_ones(loop, tmp_path):
+    with pytest.raises(GraphError) as err:
+        draw(loop, tmp_path / "loop.pdf")
+    assert all(s in str(err.value) for s in (".svg", ".png", ".dot", ".mmd"))
+    assert not (tmp_path / "loop.pdf").exists()
+
+
+def test_graphviz_engine_without_dot_says_how_to_draw_anyway(loop, tmp_path, monkeypatch):
+    monkeypatch.setenv("PATH", str(tmp_path))
+    monkeypatch.setenv("CPGFLOW_DRAW_ENGINE", "graphviz")
+    with pytest.raises(GraphError, match="builtin"):
+        loop.draw(tmp_path / "loop.svg")
+    monkeypatch.delenv("CPGFLOW_DRAW_ENGINE")
+    assert ET.parse(loop.draw(tmp_path / "loop.svg")).getroot().tag == f"{SVG}svg"  # auto falls back
+
+
+def test_same_graph_gives_the_same_bytes(tmp_path):
+    (tmp_path / "post.yaml").write_text(POST)
+    (tmp_path / "inner.yaml").write_text(INNER)
+    for suffix in (".svg", ".png", ".dot", ".mmd"):
+        first, second = (draw(Graph.from_yaml(LOOP, "loop.yaml", base=tmp_path),
+                              tmp_path / f"{n}{suffix}", engine="builtin").read_bytes() for n in "ab")
+        assert first == second, suffix
+
+
+LEG = """
+name: leg
+inputs: {c1: {}, c2: {}, fc: {}}
+outputs: {tc: tc.y, fti: fti.y}
+blocks:
+  d1: {type: UnitDelay, inputs: {u: inputs.c1}}
+  d2: {type: UnitDelay, inputs: {u: d1.y}}
+  d3: {type: UnitDelay, inputs: {u: d2.y}}
+  mix: {type: Sum, params: {n: 2}, inputs: {in0: d3.y, in1: inputs.fc}}
+  tc: {type: TanhNeuron, inputs: {x: mix.y}}
+  ctr: {type: TanhNeuron, inputs: {x: inputs.c2}}
+  gain: {type: Gain, params: {k: 0.5}, inputs: {u: ctr.y}}
+  fti: {type: TanhNeuron, inputs: {x: gain.y}}
+"""
+
+CPG = """
+name: cpg
+inputs: {mod: {}}
+outputs: {o1: h1.y, o2: h2.y}
+blocks:
+  s1: {type: Sum, params: {n: 3, weights: [1.4, 0.4, 1]}, inputs: {in0: h1.y, in1: h2.y, in2: inputs.mod}}
+  s2: {type: Sum, params: {n: 2, weights: [1.4, -0.4]}, inputs: {in0: h2.y, in1: h1.y}}
+  h1: {type: TanhNeuron, inputs: {x: s1.y}}
+  h2: {type: TanhNeuron, inputs: {x: s2.y}}
+"""
+
+
+def controller(tmp_path) -> Graph:
+    """A graph the size of the hexapod controller: a CPG, six legs, sensor feedback."""
+    (tmp_path / "leg.yaml").write_text(LEG)
+    (tmp_path / "cpg.yaml").write_text(CPG)
+    legs = "\n".join(f"  L{i}: {{graph: leg.yaml, inputs: {{c1: cpg.o{1 + i % 2}, c2: cpg.o{2 - i % 2}, "
+                     f"fc: inputs.FC{i}}}}}" for i in range(1, 7))
+    text = (f"name: controller\ninputs: {{{', '.join(f'FC{i}: {{}}' for i in range(1, 7))}}}\n"
+            f"outputs: {{{', '.join(f'TC{i}: L{i}.tc' for i in range(1, 7))}}}\nblocks:\n"
+            "  drive: {type: Constant, params: {value: 0.04}}\n"
+            "  fb: {type: Gain, params: {k: 0.1}, inputs: {u: L6.fti}}\n"
+            "  mod: {type: Sum, params: {n: 2}, inputs: {in0: drive.y, in1: fb.y}}\n"
+            "  cpg: {graph: cpg.yaml, inputs: {mod: mod.y}}\n" + legs + "\n")
+    return Graph.from_yaml(text, "controller.yaml", base=tmp_path)
+
+
+def test_a_controller_sized_graph_is_laid_out_cleanly(tmp_path):
+    g = controller(tmp_path)
+    assert len(g.validate().blocks) >= 50
+    check_layout(g, to_svg(g, engine="builtin"))
+    png = draw(g, tmp_path / "controller.png", engine="builtin")
+    assert matplotlib.image.imread(png).shape[1] > 1000
