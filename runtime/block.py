@@ -111,6 +111,8 @@ class Block:
     states: ClassVar[tuple[State, ...]] = ()
     #: how the block is drawn in wiring diagrams: "neuron", "delay", "source", "robot" or "".
     kind: ClassVar[str] = ""
+    #: update every ``rate`` ticks of the base clock (a graph file's ``rate:`` overrides it)
+    rate: ClassVar[int] = 1
 
     m = mathns.single  # rebound per build: mathns.single or mathns.batched
     batch: int = 1

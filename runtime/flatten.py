@@ -189,7 +189,7 @@ def _instantiate(scope: _Scope, overrides: dict[str, tuple[Any, Location | None]
             where = ov[bad][1] if bad in ov else node.where("params", bad) if bad else node.where()
             errors.append(ParameterError(f"block '{scope.full(name)}': {exc.message}", where))
             continue
-        fb = FlatBlock(scope.full(name), block, node.rate, node, scope.prefix[:-1])
+        fb = FlatBlock(scope.full(name), block, node.rate or block.rate, node, scope.prefix[:-1])
         fb.in_ports = {p.name: p for p in block.input_ports()}
         fb.out_ports = {p.name: p for p in block.output_ports()}
         scope.flat.blocks[fb.name] = fb

@@ -37,7 +37,7 @@ class Node:
     type: str | None = None
     params: dict[str, Any] = field(default_factory=dict)
     inputs: dict[str, str] = field(default_factory=dict)
-    rate: int = 1
+    rate: int | None = None  # None: the block type's own rate
     doc: str | None = None
     graph: "Graph | None" = None
     graph_file: str | None = None
@@ -128,13 +128,15 @@ class Graph:
 
     # ----- editing ----------------------------------------------------------------------------
     def add(self, name: str, block: str | type[Block] | Block, params: dict[str, Any] | None = None,
-            inputs: dict[str, str] | None = None, rate: int = 1, doc: str | None = None) -> "Graph":
+            inputs: dict[str, str] | None = None, rate: int | None = None, doc: str | None = None) -> "Graph":
         """Add a block by type name, class or instance; ``inputs`` maps port -> 'src.port'."""
         _check_name(name, None, "block")
         if name in self.nodes:
             raise GraphError(f"duplicate block name '{name}'")
         type_name, params = _type_and_params(block, params)
-        node = Node(name, type_name, params, dict(inputs or {}), int(rate), doc, cls=_class_of(block))
+        if rate is not None and (not isinstance(rate, int) or rate < 1):
+            raise GraphError(f"block '{name}': rate must be an int >= 1, got {rate!r}")
+        node = Node(name, type_name, params, dict(inputs or {}), rate, doc, cls=_class_of(block))
         node.block_class().validate_params(node.params)
         self.nodes[name] = node
         return self
@@ -170,7 +172,7 @@ class Graph:
             graph = Graph.load(graph)
         elif graph.source is not None:
             file = str(graph.source)
-        self.nodes[name] = Node(name, None, dict(params or {}), dict(inputs or {}), 1,
+        self.nodes[name] = Node(name, None, dict(params or {}), dict(inputs or {}), None,
                                 graph=graph, graph_file=file)
         return self
 
@@ -313,7 +315,7 @@ class Graph:
                 entry["params"] = _plain(node.params)
             if node.inputs:
                 entry["inputs"] = dict(node.inputs)
-            if node.rate != 1:
+            if node.rate is not None:
                 entry["rate"] = node.rate
             if node.doc:
                 entry["doc"] = node.doc

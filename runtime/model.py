@@ -46,7 +46,8 @@ class BlockSpec(BaseModel):
                                    description="parameters; for a subgraph, 'member.param' overrides")
     inputs: dict[str, str] = Field(default_factory=dict,
                                    description="input port -> source 'block.port' or 'inputs.NAME'")
-    rate: int = Field(1, ge=1, description="update every `rate` ticks of the base clock, hold between")
+    rate: int | None = Field(None, ge=1, description="update every `rate` ticks of the base clock and hold "
+                                                    "the outputs between; default: the block type's rate (1)")
     doc: str | None = None
 
     @model_validator(mode="after")

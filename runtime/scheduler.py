@@ -347,6 +347,12 @@ class Simulator:
             out.setdefault(b, {})[s] = self._public(v, st.dtype, st.shape)
         return out
 
+    def clone(self) -> "Simulator":
+        """An independent simulator of the same graph in the same context (a cheap fork)."""
+        twin = copy.copy(self)
+        twin.restore(self.checkpoint())
+        return twin
+
     def checkpoint(self) -> dict[str, Any]:
         """A deep copy of the whole context; ``restore`` returns to it exactly."""
         return {"t": self.t, "S": copy.deepcopy(self._S), "H": copy.deepcopy(self._H),

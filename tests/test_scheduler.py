@@ -253,3 +253,27 @@ def test_unrecorded_run_advances_the_same_and_records_nothing():
     rec = a.run(5)
     assert np.array_equal(rec["neuron.y"], b.run(5)["neuron.y"])
     assert a.run(3, record=False).keys() == set()
+
+
+def test_block_type_declares_its_rate_and_the_graph_can_override_it():
+    from cpgflow.blocks import UnitDelay
+
+    class SlowDelay(UnitDelay):
+        rate = 2
+
+    g = Graph()
+    g.add("src", "Replay", {"data": list(range(8))})
+    g.add("d", SlowDelay, inputs={"u": "src.y"})
+    g.add("d3", SlowDelay, inputs={"u": "src.y"}, rate=3)
+    rec = g.probe("d.y", "d3.y").build().run(8)
+    assert rec["d.y"][:, 0].tolist() == [0, 0, 0, 2, 2, 4, 4, 6]
+    assert rec["d3.y"][:, 0].tolist() == [0, 0, 0, 0, 3, 3, 3, 6]
+
+
+def test_clone_forks_an_independent_run():
+    sim = loop_graph().build()
+    sim.run(10)
+    twin = sim.clone()
+    a = sim.run(20)["neuron.y"]
+    assert twin.t == 10
+    assert np.array_equal(twin.run(20)["neuron.y"], a)
