@@ -1,0 +1,185 @@
+"""Sensor preprocessing (spec §6): scaling to the neuron range, self-connected filter neurons,
+threshold detectors and the minimal recurrent controller pair for IR and LDR signals.
+
+The templates are the group's [G]; every threshold and time constant is a parameter [D] that the
+graph file documents per sensor. Neurons keep the two-phase update: output(t) = state(t).
+"""
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import BaseModel, Field, model_validator
+
+from cpgflow.runtime import Block, In, Out, State, register
+
+
+@register
+class SensorScale(Block):
+    """A raw sensor reading mapped linearly onto the neuron range, clipped (spec §6).
+
+        y = clip(lo' + (x − lo)·(hi' − lo')/(hi − lo), lo', hi')
+
+    e.g. a foot-contact force onto s ∈ [−1, 1], or an inverted IR distance onto [0, 1].
+    """
+
+    class Params(BaseModel):
+        in_range: tuple[float, float] = Field((0.0, 1.0), description="raw values [lo, hi] that map to out_range "
+                                              "(lo > hi inverts the sensor)")
+        out_range: tuple[float, float] = Field((0.0, 1.0), description="neuron range [lo, hi], "
+                                               "e.g. [-1, 1] for s = 2x − 1")
+
+        @model_validator(mode="after")
+        def _nonempty(self):
+            if self.in_range[0] == self.in_range[1]:
+                raise ValueError(f"in_range {list(self.in_range)} is empty")
+            return self
+
+    inputs = (In("x", doc="raw sensor value"),)
+    outputs = (Out("y", doc="scaled value, clipped to out_range"),)
+
+    def configure(self):
+        (x_lo, x_hi), (y_lo, y_hi) = self.in_range, self.out_range
+        self._x_lo, self._y_lo, self._k = x_lo, y_lo, (y_hi - y_lo) / (x_hi - x_lo)
+        self._min, self._max = min(y_lo, y_hi), max(y_lo, y_hi)
+
+    def output(self, x):
+        return self.m.clip(self._y_lo + (x - self._x_lo) * self._k, self._min, self._max)
+
+
+@register
+class HysteresisNeuron(Block):
+    """Self-connected filter neuron y(t+1) = tanh(w_in·s(t) + w_self·y(t) + b) (spec §6).
+
+    With w_self > 1 it is bistable: it switches at a higher s going up than going down.
+    Defaults are the foot-contact template [G]: s = 2x − 1 (a SensorScale with out_range
+    [−1, 1] in front), y(t+1) = tanh(5·s + 2·y(t)).
+    """
+
+    kind = "neuron"
+
+    class Params(BaseModel):
+        w_in: float = Field(5.0, description="input weight (foot contact: 5)")
+        w_self: float = Field(2.0, description="self-connection; > 1 gives hysteresis (foot contact: 2)")
+        b: float = Field(0.0, description="bias; shifts the switching points")
+        y0: float = Field(0.0, description="initial activity")
+
+    inputs = (In("s", range=(-1.0, 1.0), doc="scaled sensor signal"),)
+    outputs = (Out("y", state="y", range=(-1.0, 1.0), doc="filtered signal"),)
+    states = (State("y", init="y0"),)
+
+    def update(self, s, y):
+        return self.m.tanh(self.w_in * s + self.w_self * y + self.b)
+
+
+@register
+class LowPassNeuron(Block):
+    """Low-pass neuron y(t+1) = w_self·y(t) + (1 − w_self)·x(t) (spec §6).
+
+    A leaky linear neuron: time constant 1/(1 − w_self) ticks, unit gain at rest.
+
+    With ``rectify`` it smooths |x| instead: an envelope that grows with irregular signals
+    (gyro on rough ground).
+    """
+
+    kind = "neuron"
+
+    class Params(BaseModel):
+        w_self: float = Field(0.9, ge=0.0, lt=1.0, description="self weight; time constant 1/(1 − w_self) ticks")
+        rectify: bool = Field(False, description="low-pass |x| (an envelope) instead of x")
+        y0: float = Field(0.0, description="initial activity")
+
+    inputs = (In("x", doc="signal to smooth"),)
+    outputs = (Out("y", state="y", doc="smoothed signal"),)
+    states = (State("y", init="y0"),)
+
+    def update(self, x, y):
+        if self.rectify:
+            x = self.m.abs(x)
+        return self.w_self * y + (1.0 - self.w_self) * x
+
+
+@register
+class ThresholdDetector(Block):
+    """Threshold detector with separate switch-on and switch-off levels (a Schmitt trigger), spec §6.
+
+    It switches on when x crosses ``threshold`` and off only when x crosses back over
+    ``release``, so noise near one level cannot make it chatter. ``direction: below`` detects
+    low values (a foot losing contact, a downward slope). (The levels are not called on/off:
+    YAML reads those words as booleans.)
+
+    Output 1.0/0.0 (float64, what the period selector reads) or True/False (``as_bool``).
+    One tick of delay, like a neuron.
+    """
+
+    kind = "neuron"
+
+    class Params(BaseModel):
+        threshold: float = Field(0.5, description="switch-on level")
+        release: float | None = Field(None, description="switch-off level, on the inactive side of threshold; "
+                                      "default = threshold (no hysteresis)")
+        direction: Literal["above", "below"] = Field("above", description="detect x above or below the levels")
+        as_bool: bool = Field(False, description="output bool instead of 1.0/0.0")
+        initial: bool = Field(False, description="state at tick 0")
+
+        @model_validator(mode="after")
+        def _order(self):
+            release = self.threshold if self.release is None else self.release
+            if (release - self.threshold) * (1 if self.direction == "above" else -1) > 0:
+                raise ValueError(f"release = {release} must lie on the inactive side of threshold = "
+                                 f"{self.threshold} (direction '{self.direction}')")
+            return self
+
+    inputs = (In("x", doc="signal to watch"),)
+
+    def configure(self):
+        self._dtype = "bool" if self.as_bool else "float64"
+        self._yes, self._no = (True, False) if self.as_bool else (1.0, 0.0)
+        release = self.threshold if self.release is None else self.release
+        sign = 1.0 if self.direction == "above" else -1.0
+        # "below" is "above" on −x, so one comparison serves both
+        self._sign, self._on, self._off = sign, sign * self.threshold, sign * release
+
+    def output_ports(self):
+        return (Out("y", self._dtype, state="y", doc="1 while the condition is detected"),)
+
+    def state_vars(self):
+        return (State("y", init=lambda b: b._yes if b.initial else b._no, dtype=self._dtype),)
+
+    def update(self, x, y):
+        sx = self._sign * x
+        return self.m.where(sx > self._on, self._yes, self.m.where(sx > self._off, y, self._no))
+
+
+@register
+class MinimalRecurrentController(Block):
+    """Minimal recurrent controller: a cross-inhibiting left/right neuron pair (spec §6).
+
+    For an IR obstacle or LDR light sensor pair, AMOS II values [G]::
+
+        y_L(t+1) = tanh(g·x_L(t) + w_self·y_L(t) + w_cross·y_R(t))
+        y_R(t+1) = tanh(g·x_R(t) + w_self·y_R(t) + w_cross·y_L(t))
+
+    Self weight > 1 holds a detection (hysteresis); cross inhibition lets the stronger side
+    win, so a stimulus a little off-centre still yields one turning direction (only a strong
+    stimulus on both sides turns both on). Inputs scaled to [−1, 1] (−1 = nothing sensed);
+    outputs > 0 mean "sensed on this side".
+    """
+
+    kind = "neuron"
+
+    class Params(BaseModel):
+        g: float = Field(4.7, description="input gain")
+        w_self: float = Field(2.4, description="self-connection of each neuron")
+        w_cross: float = Field(-3.5, description="cross-connection between the two neurons")
+        y0: float = Field(-1.0, description="initial activity of both neurons (−1 = nothing sensed)")
+
+    inputs = (In("x_L", range=(-1.0, 1.0), doc="left sensor, scaled to [−1, 1]"),
+              In("x_R", range=(-1.0, 1.0), doc="right sensor, scaled to [−1, 1]"))
+    outputs = (Out("y_L", state="y_L", range=(-1.0, 1.0), doc="left detection"),
+               Out("y_R", state="y_R", range=(-1.0, 1.0), doc="right detection"))
+    states = (State("y_L", init="y0"), State("y_R", init="y0"))
+
+    def update(self, x_L, x_R, y_L, y_R):
+        t = self.m.tanh
+        return (t(self.g * x_L + self.w_self * y_L + self.w_cross * y_R),
+                t(self.g * x_R + self.w_self * y_R + self.w_cross * y_L))
