@@ -49,6 +49,9 @@ def _construct(node: yaml.Node, path: tuple, pos: Positions, loader: _Loader) ->
         loader.flatten_mapping(node)
         for knode, vnode in node.value:
             key = loader.construct_object(knode, deep=True)
+            if isinstance(key, bool) and knode.value.lower() not in ("true", "false"):
+                raise GraphError(f"key '{knode.value}' reads as the boolean {key} in YAML; quote it "
+                                 f"('{knode.value}')", Location(pos.file, *_mark(knode)))
             if not isinstance(key, (str, int, float, bool)):
                 raise GraphError("mapping keys must be plain scalars", Location(pos.file, *_mark(knode)))
             if key in out:
@@ -80,12 +83,12 @@ def load_yaml(text: str, file: str) -> tuple[Any, Positions]:
         loader.dispose()
 
 
-def load_yaml_file(path: str | os.PathLike) -> tuple[Any, Positions]:
+def load_yaml_file(path: str | os.PathLike, what: str = "graph file") -> tuple[Any, Positions]:
     p = Path(path)
     try:
         text = p.read_text(encoding="utf-8")
     except OSError as exc:
-        raise GraphError(f"cannot read graph file: {exc.strerror}", Location(str(path))) from None
+        raise GraphError(f"cannot read {what}: {exc.strerror}", Location(str(path))) from None
     return load_yaml(text, str(path))
 
 

@@ -1,0 +1,4 @@
+blocks:
+  det:
+    type: Constant
+    params: {value: 1.0, on: 0.5}
