@@ -25,12 +25,10 @@ def _where_single(cond, a, b):
     return a if cond else b
 
 
-batched = SimpleNamespace(
-    **{name: getattr(np, name) for name in _TRANSCENDENTAL},
+_COMMON = dict(
+    {name: getattr(np, name) for name in _TRANSCENDENTAL},
     sigmoid=_sigmoid,
-    where=np.where,
     clip=np.clip,
-    abs=np.abs,
     maximum=np.maximum,
     minimum=np.minimum,
     floor=np.floor,
@@ -41,26 +39,20 @@ batched = SimpleNamespace(
     stack=lambda xs: np.stack(xs, axis=-1),
     zeros_like=np.zeros_like,
     asarray=np.asarray,
+)
+
+batched = SimpleNamespace(
+    **_COMMON,
+    where=np.where,
+    abs=np.abs,
     any_instance=lambda a: bool(np.any(a)),  # does any instance meet a per-instance condition?
     name="batched",
 )
 
 single = SimpleNamespace(
-    **{name: getattr(np, name) for name in _TRANSCENDENTAL},
-    sigmoid=_sigmoid,
+    **_COMMON,
     where=_where_single,
-    clip=np.clip,
     abs=abs,
-    maximum=np.maximum,
-    minimum=np.minimum,
-    floor=np.floor,
-    sign=np.sign,
-    any=lambda a: np.any(a, axis=-1),
-    all=lambda a: np.all(a, axis=-1),
-    sum=lambda a: np.sum(a, axis=-1),
-    stack=lambda xs: np.stack(xs, axis=-1),
-    zeros_like=np.zeros_like,
-    asarray=np.asarray,
     any_instance=bool,
     name="single",
 )
