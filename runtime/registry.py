@@ -9,6 +9,8 @@ from .errors import GraphError
 
 _REGISTRY: dict[str, type[Block]] = {}
 _LIBRARY_LOADED = False
+#: the packages whose blocks graph files may name without an import path
+LIBRARIES = ("cpgflow.blocks", "cpgflow.robots.block")
 
 
 def register(cls: type[Block]) -> type[Block]:
@@ -25,7 +27,8 @@ def _load_library() -> None:
     global _LIBRARY_LOADED
     if not _LIBRARY_LOADED:
         _LIBRARY_LOADED = True
-        importlib.import_module("cpgflow.blocks")
+        for name in LIBRARIES:
+            importlib.import_module(name)
 
 
 def registered() -> dict[str, type[Block]]:

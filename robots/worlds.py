@@ -1,0 +1,334 @@
+"""Worlds for the hexapod, declared in YAML files (``robots/worlds/*.yaml``) and built in pybullet.
+
+A world is a corridor along +x (the robot starts at the origin facing +x): a floor, an optional
+terrain profile of consecutive segments (flat, slope, rough with holes), box obstacles, light
+sources and scripted predator events::
+
+    name: parcours
+    terrain:
+      segments:
+        - {kind: flat, length: 2.0}
+        - {kind: slope, length: 1.5, angle_deg: 12}
+        - {kind: rough, length: 2.0, roughness: 0.01, holes: 8}
+    obstacles: [{position: [1.0, 0.3], size: [0.1, 0.1, 0.15]}]
+    lights: [{position: [6.0, 0.0, 0.3], strength: normal}]
+    predators: [{time: 5.0, bearing_deg: 180, distance: 0.35}]
+
+The terrain is one heightfield (cells of ``cell`` m, row index along y, column index along x);
+without one the floor is a plane at z = 0. Rough terrain and its holes are drawn from ``seed``,
+so a world file always builds the same ground. Validation errors name ``file:line:column``.
+"""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Annotated, Literal, Union
+
+import numpy as np
+import pybullet
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+
+from cpgflow.runtime.errors import CpgflowError, ErrorList, Location
+from cpgflow.runtime.yamlio import Positions, load_yaml_file
+
+WORLDS_DIR = Path(__file__).parent / "worlds"
+
+#: light source strengths (cd): "normal" gives 100 lx at 1 m straight ahead of an LDR
+LIGHT_STRENGTH = {"normal": 100.0, "strong": 1000.0}
+
+
+class WorldError(CpgflowError):
+    """A world file is malformed (names file:line:column)."""
+
+
+class _Model(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class Floor(_Model):
+    friction: float = Field(0.8, ge=0, description="lateral friction of floor and terrain")
+    restitution: float = Field(0.0, ge=0, le=1)
+
+
+class Flat(_Model):
+    kind: Literal["flat"]
+    length: float = Field(gt=0, description="m along x")
+
+
+class Slope(_Model):
+    """A straight ramp: positive angle rises (upward slope), negative falls."""
+
+    kind: Literal["slope"]
+    length: float = Field(gt=0, description="m along x (horizontal)")
+    angle_deg: float = Field(ge=-40, le=40)
+
+
+class Rough(_Model):
+    """Smoothed random bumps plus square holes a foot can drop into, on the running height."""
+
+    kind: Literal["rough"]
+    length: float = Field(gt=0)
+    roughness: float = Field(0.01, ge=0, description="peak bump height, m")
+    bump_size: float = Field(0.08, gt=0, description="bump length scale, m")
+    holes: int = Field(0, ge=0, description="number of holes")
+    hole_size: float = Field(0.08, gt=0, description="side of a square hole, m")
+    hole_depth: float = Field(0.08, gt=0, description="m below the surface")
+    hole_band: float = Field(0.6, gt=0, description="holes lie within |y| < band/2, m")
+
+
+Segment = Annotated[Union[Flat, Slope, Rough], Field(discriminator="kind")]
+
+
+class Terrain(_Model):
+    segments: list[Segment] = Field(min_length=1)
+    x0: float = Field(-1.0, description="x where the first segment starts, m")
+    start_height: float = Field(0.0, description="height of the first segment, m")
+    width: float = Field(2.0, gt=0, description="extent along y, m")
+    cell: float = Field(0.02, gt=0, le=0.1, description="heightfield cell, m")
+    seed: int = 0
+
+
+class Obstacle(_Model):
+    """A static box standing on the ground (``z`` overrides the height of its bottom face)."""
+
+    position: tuple[float, float]
+    size: tuple[float, float, float] = (0.1, 0.1, 0.15)
+    yaw_deg: float = 0.0
+    z: float | None = None
+
+
+class Light(_Model):
+    position: tuple[float, float, float]
+    strength: Literal["normal", "strong"] | None = Field(None, description="a preset intensity")
+    intensity: float | None = Field(None, gt=0, description="cd; or give 'strength'")
+
+    @model_validator(mode="after")
+    def _one_intensity(self):
+        if self.strength is not None and self.intensity is not None:
+            raise ValueError("give 'strength' or 'intensity', not both")
+        return self
+
+    @property
+    def candela(self) -> float:
+        return self.intensity if self.intensity is not None else LIGHT_STRENGTH[self.strength or "normal"]
+
+
+class Predator(_Model):
+    """A scripted attack: from ``time`` for ``duration`` s the auditory-wind detector (AW) is
+    stimulated from ``bearing_deg`` (robot frame at onset: 0 ahead, 90 left, 180 behind). With
+    ``distance`` a predator body also stands there, so the IR sensors can see it."""
+
+    time: float = Field(ge=0, description="onset, s")
+    duration: float = Field(2.0, gt=0, description="s")
+    bearing_deg: float = 180.0
+    amplitude: float = Field(1.0, ge=0, le=1, description="AW stimulus strength")
+    distance: float | None = Field(None, gt=0, description="m from the base centre")
+    size: tuple[float, float, float] = (0.15, 0.3, 0.3)
+
+
+class Start(_Model):
+    position: tuple[float, float] = (0.0, 0.0)
+    yaw_deg: float = 0.0
+
+
+class World(_Model):
+    name: str = "world"
+    doc: str | None = None
+    floor: Floor = Floor()
+    terrain: Terrain | None = None
+    obstacles: list[Obstacle] = []
+    lights: list[Light] = []
+    ambient_light: float = Field(0.0, ge=0, description="lx added to every LDR reading")
+    predators: list[Predator] = []
+    start: Start = Start()
+
+
+# ----- loading ---------------------------------------------------------------------------------
+
+def load_world(path: str | Path) -> World:
+    """A world from a YAML file, or a shipped world by name (``"parcours"``)."""
+    p = Path(path)
+    if not p.suffix and not p.exists():
+        p = WORLDS_DIR / f"{path}.yaml"
+        if not p.exists():
+            shipped = ", ".join(sorted(f.stem for f in WORLDS_DIR.glob("*.yaml")))
+            raise WorldError(f"no world '{path}' (shipped worlds: {shipped})")
+    try:
+        data, pos = load_yaml_file(p)
+    except CpgflowError as exc:
+        raise WorldError(exc.message, exc.where) from None
+    if not isinstance(data, dict):
+        raise WorldError("a world file must be a mapping", pos.at(()))
+    try:
+        return World.model_validate(data)
+    except ValidationError as exc:
+        raise _world_error(exc, pos) from None
+
+
+def _world_error(exc: ValidationError, pos: Positions) -> CpgflowError:
+    errors = []
+    for err in exc.errors():
+        path: tuple = ()
+        loc = tuple(err["loc"])
+        for i, part in enumerate(loc):
+            # keep the document path; drop pydantic's union tags (e.g. a segment's 'kind' value)
+            last_missing = i == len(loc) - 1 and err["type"] == "missing"
+            if path + (part,) in pos.values or path + (part,) in pos.keys or last_missing:
+                path += (part,)
+        what = ".".join(map(str, path)) or "world"
+        if err["type"] == "extra_forbidden":
+            errors.append(WorldError(f"unknown field '{path[-1]}' in "
+                                     f"{'.'.join(map(str, path[:-1])) or 'world'}", pos.at(path, key=True)))
+        else:
+            errors.append(WorldError(f"{what}: {err['msg'].removeprefix('Value error, ')}", pos.at(path)))
+    return errors[0] if len(errors) == 1 else ErrorList(errors)
+
+
+def resolve(world: World | str | Path | None) -> World:
+    if world is None:
+        return World(name="flat")
+    if isinstance(world, World):
+        return world
+    return load_world(world)
+
+
+# ----- terrain ---------------------------------------------------------------------------------
+
+def heightmap(t: Terrain) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Heights (rows along y, columns along x) and the x and y of the grid points."""
+    rng = np.random.default_rng(t.seed)
+    total = sum(s.length for s in t.segments)
+    xs = t.x0 + np.arange(int(round(total / t.cell)) + 1) * t.cell
+    ys = (np.arange(int(round(t.width / t.cell)) + 1) - round(t.width / t.cell) / 2) * t.cell
+    h = np.zeros((len(ys), len(xs)))
+    x, z = t.x0, t.start_height
+    for s in t.segments:
+        cols = (xs >= x - 1e-9) & (xs <= x + s.length + 1e-9)
+        u = xs[cols] - x
+        if s.kind == "slope":
+            h[:, cols] = z + u * math.tan(math.radians(s.angle_deg))
+            z += s.length * math.tan(math.radians(s.angle_deg))
+        else:
+            h[:, cols] = z
+        if s.kind == "rough":
+            h[:, cols] += _bumps(rng, s, t.cell, u, h.shape[0])
+            for _ in range(s.holes):
+                hx = x + rng.uniform(s.hole_size, s.length - s.hole_size)
+                hy = rng.uniform(-(s.hole_band - s.hole_size) / 2, (s.hole_band - s.hole_size) / 2)
+                inx = np.abs(xs - hx) <= s.hole_size / 2
+                iny = np.abs(ys - hy) <= s.hole_size / 2
+                h[np.ix_(iny, inx)] = z - s.hole_depth
+        x += s.length
+    return h, xs, ys
+
+
+def _bumps(rng: np.random.Generator, s: Rough, cell: float, u: np.ndarray, rows: int) -> np.ndarray:
+    if s.roughness == 0:
+        return np.zeros((rows, len(u)))
+    k = max(1, int(round(s.bump_size / cell)))
+    noise = rng.standard_normal((rows + k, len(u) + k))
+    kernel = np.ones(k) / k   # separable box filter: bumps of about bump_size
+    noise = np.apply_along_axis(lambda r: np.convolve(r, kernel, "valid"), 1, noise)
+    noise = np.apply_along_axis(lambda c: np.convolve(c, kernel, "valid"), 0, noise)
+    noise = noise[:rows, :len(u)]
+    noise *= s.roughness / max(np.abs(noise).max(), 1e-12)
+    taper = np.clip(np.minimum(u, u[-1] - u) / s.bump_size, 0, 1)  # meet the neighbours smoothly
+    return noise * taper
+
+
+class Env:
+    """A world built into one pybullet client: floor, terrain, obstacles, lights, predators."""
+
+    PARKED = (0.0, 0.0, -20.0)
+
+    def __init__(self, cid: int, world: World):
+        self.cid, self.world = cid, world
+        self.lights = list(world.lights)
+        self.predators = list(world.predators)
+        self.terrain_id = None
+        self._h = None
+        floor_z = 0.0
+        if world.terrain is not None:
+            h, xs, ys = heightmap(world.terrain)
+            self._h, self._xs, self._ys = h, xs, ys
+            self.terrain_id = self._heightfield(h, xs, ys, world.terrain.cell)
+            floor_z = float(h.min()) - 0.01
+        plane = pybullet.createCollisionShape(pybullet.GEOM_PLANE, physicsClientId=cid)
+        self.floor_id = pybullet.createMultiBody(0, plane, basePosition=[0, 0, floor_z], physicsClientId=cid)
+        for body in (self.floor_id, self.terrain_id):
+            if body is not None:
+                pybullet.changeDynamics(body, -1, lateralFriction=world.floor.friction,
+                                        restitution=world.floor.restitution, physicsClientId=cid)
+        self.obstacle_ids = [self._box(o.size, (*o.position, (self.height_at(*o.position) if o.z is None
+                                                              else o.z) + o.size[2] / 2), o.yaw_deg)
+                             for o in world.obstacles]
+        self.predator_ids = [self._box(pr.size, self.PARKED, 0.0) for pr in self.predators]
+        self._onset_pose: dict[int, tuple[np.ndarray, float]] = {}
+        self._gone: set[int] = set()
+        for light in self.lights:  # visual only: rays must not stop at the lamp itself
+            vis = pybullet.createVisualShape(pybullet.GEOM_SPHERE, radius=0.03, rgbaColor=[1, 1, 0.3, 1],
+                                             physicsClientId=cid)
+            pybullet.createMultiBody(0, -1, vis, basePosition=light.position, physicsClientId=cid)
+
+    def _heightfield(self, h: np.ndarray, xs: np.ndarray, ys: np.ndarray, cell: float) -> int:
+        rows, cols = h.shape
+        shape = pybullet.createCollisionShape(
+            pybullet.GEOM_HEIGHTFIELD, meshScale=[cell, cell, 1.0], heightfieldTextureScaling=rows / 2,
+            heightfieldData=h.ravel().tolist(), numHeightfieldRows=cols, numHeightfieldColumns=rows,
+            physicsClientId=self.cid)
+        # pybullet centres a heightfield on its base position, vertically at (min + max) / 2
+        centre = [(xs[0] + xs[-1]) / 2, (ys[0] + ys[-1]) / 2, (h.min() + h.max()) / 2]
+        return pybullet.createMultiBody(0, shape, basePosition=centre, physicsClientId=self.cid)
+
+    def _box(self, size, position, yaw_deg: float) -> int:
+        half = [s / 2 for s in size]
+        col = pybullet.createCollisionShape(pybullet.GEOM_BOX, halfExtents=half, physicsClientId=self.cid)
+        vis = pybullet.createVisualShape(pybullet.GEOM_BOX, halfExtents=half, rgbaColor=[0.6, 0.4, 0.3, 1],
+                                         physicsClientId=self.cid)
+        orn = pybullet.getQuaternionFromEuler([0, 0, math.radians(yaw_deg)])
+        return pybullet.createMultiBody(0, col, vis, basePosition=list(position), baseOrientation=orn,
+                                        physicsClientId=self.cid)
+
+    def height_at(self, x: float, y: float) -> float:
+        """Ground height at (x, y) (bilinear on the heightfield; 0 on the plain floor)."""
+        if self._h is None:
+            return 0.0
+        xs, ys, h = self._xs, self._ys, self._h
+        if not (xs[0] <= x <= xs[-1] and ys[0] <= y <= ys[-1]):
+            return float(h.min()) - 0.01
+        i = min(int((y - ys[0]) / (ys[1] - ys[0])), len(ys) - 2)
+        j = min(int((x - xs[0]) / (xs[1] - xs[0])), len(xs) - 2)
+        fy, fx = (y - ys[i]) / (ys[1] - ys[0]), (x - xs[j]) / (xs[1] - xs[0])
+        return float((1 - fy) * ((1 - fx) * h[i, j] + fx * h[i, j + 1])
+                     + fy * ((1 - fx) * h[i + 1, j] + fx * h[i + 1, j + 1]))
+
+    def active_predators(self, t: float) -> list[tuple[Predator, float]]:
+        """The predator events active at time ``t``, each with its bearing in the world frame
+        (radians, fixed at onset)."""
+        return [(pr, self._onset_pose[k][1]) for k, pr in enumerate(self.predators)
+                if k in self._onset_pose and pr.time <= t < pr.time + pr.duration]
+
+    def update(self, robot, t: float) -> None:
+        """Scripted events at the start of a tick at time ``t``: predators appear and leave."""
+        for k, pr in enumerate(self.predators):
+            if k not in self._onset_pose and t >= pr.time:
+                pos, orn = robot.base_pose()
+                yaw = pybullet.getEulerFromQuaternion(orn.tolist())[2]
+                bearing = yaw + math.radians(pr.bearing_deg)
+                self._onset_pose[k] = (pos, bearing)
+                if pr.distance is not None:
+                    x = pos[0] + pr.distance * math.cos(bearing)
+                    y = pos[1] + pr.distance * math.sin(bearing)
+                    z = self.height_at(x, y) + pr.size[2] / 2
+                    pybullet.resetBasePositionAndOrientation(
+                        self.predator_ids[k], [x, y, z], pybullet.getQuaternionFromEuler([0, 0, bearing]),
+                        physicsClientId=self.cid)
+            elif k in self._onset_pose and k not in self._gone and t >= pr.time + pr.duration:
+                self._gone.add(k)
+                pybullet.resetBasePositionAndOrientation(self.predator_ids[k], self.PARKED, [0, 0, 0, 1],
+                                                         physicsClientId=self.cid)
+
+
+def build(cid: int, world: World) -> Env:
+    """Build ``world`` into the pybullet client ``cid``."""
+    return Env(cid, world)
