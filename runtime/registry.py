@@ -8,9 +8,10 @@ from .block import Block
 from .errors import GraphError
 
 _REGISTRY: dict[str, type[Block]] = {}
-_LIBRARY_LOADED = False
-#: the packages whose blocks graph files may name without an import path
+#: the packages whose blocks graph files may name without an import path; the robot's package
+#: (which imports pybullet) is loaded only when a name is not found in the others
 LIBRARIES = ("cpgflow.blocks", "cpgflow.robots.block")
+_LOADED: set[str] = set()
 
 
 def register(cls: type[Block]) -> type[Block]:
@@ -23,16 +24,15 @@ def register(cls: type[Block]) -> type[Block]:
     return cls
 
 
-def _load_library() -> None:
-    global _LIBRARY_LOADED
-    if not _LIBRARY_LOADED:
-        _LIBRARY_LOADED = True
-        for name in LIBRARIES:
+def _load_library(everything: bool = False) -> None:
+    for name in LIBRARIES if everything else LIBRARIES[:1]:
+        if name not in _LOADED:
+            _LOADED.add(name)
             importlib.import_module(name)
 
 
 def registered() -> dict[str, type[Block]]:
-    _load_library()
+    _load_library(everything=True)
     return dict(sorted(_REGISTRY.items()))
 
 
@@ -52,6 +52,8 @@ def resolve(type_name: str) -> type[Block]:
         if not (isinstance(cls, type) and issubclass(cls, Block)):
             raise GraphError(f"'{type_name}' is not a Block subclass")
         return cls
+    if type_name not in _REGISTRY:
+        _load_library(everything=True)
     try:
         return _REGISTRY[type_name]
     except KeyError:
