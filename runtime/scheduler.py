@@ -454,16 +454,14 @@ class Simulator:
                 value = inputs[name]
             arr = np.asarray(value, dtype=port.dtype)
             full = (ticks, self.batch, *port.shape)
+            if arr.ndim >= 1 and arr.shape[0] > ticks and arr.shape[1:] in (full[1:], full[2:]):
+                arr = arr[:ticks]  # a longer recording: its first `ticks` samples
             if arr.shape == full:
                 pass
             elif arr.shape == (ticks, *port.shape):
                 arr = np.broadcast_to(arr[:, None], full)
             elif arr.shape == port.shape or arr.ndim == 0:
                 arr = np.broadcast_to(arr, full)
-            elif arr.shape[:1] != (ticks,) and arr.ndim >= 1 and arr.shape[0] > ticks and \
-                    arr.shape[1:] in (full[1:], full[2:]):
-                arr = arr[:ticks]
-                arr = arr if arr.shape == full else np.broadcast_to(arr[:, None], full)
             else:
                 raise RunError(f"graph input '{name}': expected shape {full} or {(ticks, *port.shape)}, "
                                f"got {arr.shape}")

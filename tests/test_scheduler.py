@@ -277,3 +277,20 @@ def test_clone_forks_an_independent_run():
     a = sim.run(20)["neuron.y"]
     assert twin.t == 10
     assert np.array_equal(twin.run(20)["neuron.y"], a)
+
+
+def test_graph_inputs_accept_per_tick_per_instance_constant_and_longer_arrays():
+    g = Graph.load(GRAPHS / "valid" / "neuron_pair.yaml").probe("n1.y")
+    sim = g.build(batch=2)
+    per_tick = np.linspace(0, 1, 10)
+    a = sim.run(10, inputs={"drive": per_tick})["n1.y"]
+    sim.reset()
+    b = sim.run(10, inputs={"drive": np.stack([per_tick, per_tick], axis=1)})["n1.y"]
+    sim.reset()
+    c = sim.run(10, inputs={"drive": np.r_[per_tick, np.ones(5)]})["n1.y"]
+    assert np.array_equal(a, b) and np.array_equal(a, c)
+    sim.reset()
+    const = sim.run(10, inputs={"drive": 0.25})["n1.y"]
+    assert np.array_equal(const[:, 0], const[:, 1]) and const[-1, 0] != 0.0
+    with pytest.raises(RunError, match="graph input 'drive': expected shape"):
+        sim.run(10, inputs={"drive": np.zeros((10, 3))})
