@@ -339,7 +339,12 @@ class Graph:
             # keep subgraph references valid relative to the new location
             for node in self.nodes.values():
                 if node.is_subgraph and node.graph.source is not None:
-                    node.graph_file = _relpath(node.graph.source, path.parent)
+                    src = Path(node.graph.source).resolve()
+                    shipped = shipped_graphs_dir() / (node.graph_file or "")
+                    if node.graph_file and shipped.resolve() == src and \
+                            not (path.parent / node.graph_file).exists():
+                        continue  # a shipped graph: its bare name is found from anywhere
+                    node.graph_file = _relpath(src, path.parent)
         write_atomic(path, self.to_yaml())
         self.source = path
 

@@ -66,3 +66,12 @@ def test_every_shipped_graph_validates(capsys):
     assert files
     for f in files:
         assert main(["validate", str(f)]) == 0, f
+
+
+def test_a_saved_copy_keeps_shipped_subgraphs_by_name(tmp_path):
+    (tmp_path / "top.yaml").write_text(
+        "blocks:\n  loop: {graph: recurrent_loop.yaml}\n  g: {type: Gain, inputs: {u: loop.y}}\n")
+    g = Graph.load(tmp_path / "top.yaml")
+    g.save(tmp_path / "elsewhere" / "copy.yaml")
+    assert Graph.load(tmp_path / "elsewhere" / "copy.yaml").to_dict()["blocks"]["loop"] == \
+        {"graph": "recurrent_loop.yaml"}
