@@ -43,6 +43,9 @@ class PeriodSelector(Block):
 
     p is the selector's state (one tick of delay, like a neuron): it changes only on the tick
     after the decision changes, and each change resets the CPG's control.
+
+    ``force`` pins p to one value from tick 0 on, whatever the stimuli (open-loop gait runs,
+    ``--set gait.selector.force=5``).
     """
 
     kind = "neuron"
@@ -58,6 +61,8 @@ class PeriodSelector(Block):
                                     "left out is ignored")
         default_period: int = Field(9, ge=0, description="period without any active stimulus (slow wave)")
         p0: int = Field(9, ge=0, description="period at tick 0")
+        force: int | None = Field(None, ge=0, description="if set, p is this period at every tick "
+                                  "(0 = chaos), and the stimuli are ignored")
 
         @field_validator("periods", "thresholds")
         @classmethod
@@ -78,7 +83,7 @@ class PeriodSelector(Block):
     inputs = tuple(In(name, default=0.0, doc=f"detector signal; Table 1 period {p if p is not None else 'kept'}")
                    for name, p in TABLE_1.items())
     outputs = (Out("p", "int64", state="p", doc="target period (0 = chaos, control off)"),)
-    states = (State("p", init="p0", dtype="int64"),)
+    states = (State("p", init=lambda b: b.p0 if b.force is None else b.force, dtype="int64"),)
 
     def configure(self):
         periods = {**TABLE_1, **self.periods}
@@ -88,6 +93,8 @@ class PeriodSelector(Block):
 
     def update(self, upside_down, losing_contact, predator, strong_light, light, up_slope,
                down_slope, rough, level_floor, p):
+        if self.force is not None:
+            return p * 0 + self.force  # keeps the batch axis in batched mode
         x = (upside_down, losing_contact, predator, strong_light, light, up_slope, down_slope,
              rough, level_floor)
         decision = self.default_period

@@ -1,0 +1,50 @@
+# Orienting (spec §0, §4, §6): the front infra-red and light sensors steer the two VRNs,
+# away from obstacles and toward light. Each sensor pair goes through a minimal recurrent
+# controller [G]: self weight > 1 holds a detection, cross inhibition picks one side.
+#
+# Raw units assumed: IR1..IR4 normalised proximity in [0, 1] (1 = touching), LDR1, LDR2
+# normalised light intensity in [0, 1]; both are scaled onto [−1, 1] (−1 = nothing sensed).
+# From rest, a controller switches on above a scaled input of −0.23, a raw value of 0.38.
+name: orienting
+doc: IR1..IR4 and LDR1, LDR2 -> the steering inputs u_L, u_R of the VRNs.
+
+inputs:
+  IR1: {doc: "proximity front left, 0..1"}
+  IR2: {doc: "proximity front right, 0..1"}
+  IR3: {doc: "proximity at the left front leg, 0..1"}
+  IR4: {doc: "proximity at the right front leg, 0..1"}
+  LDR1: {doc: "light front left, 0..1"}
+  LDR2: {doc: "light front right, 0..1"}
+
+outputs:
+  u_L: orient.u_L
+  u_R: orient.u_R
+
+blocks:
+  # [D] every raw 0..1 onto −1..1 (in_range [0, 1]): 0 = nothing sensed -> −1
+  ir1_s: {type: SensorScale, params: {in_range: [0, 1], out_range: [-1, 1]}, inputs: {x: inputs.IR1}}
+  ir2_s: {type: SensorScale, params: {in_range: [0, 1], out_range: [-1, 1]}, inputs: {x: inputs.IR2}}
+  ir3_s: {type: SensorScale, params: {in_range: [0, 1], out_range: [-1, 1]}, inputs: {x: inputs.IR3}}
+  ir4_s: {type: SensorScale, params: {in_range: [0, 1], out_range: [-1, 1]}, inputs: {x: inputs.IR4}}
+  ldr1_s: {type: SensorScale, params: {in_range: [0, 1], out_range: [-1, 1]}, inputs: {x: inputs.LDR1}}
+  ldr2_s: {type: SensorScale, params: {in_range: [0, 1], out_range: [-1, 1]}, inputs: {x: inputs.LDR2}}
+  ir_front:                      # [G] AMOS II values g 4.7, self 2.4, cross −3.5
+    type: MinimalRecurrentController
+    params: {g: 4.7, w_self: 2.4, w_cross: -3.5}
+    inputs: {x_L: ir1_s.y, x_R: ir2_s.y}
+  ir_legs:
+    type: MinimalRecurrentController
+    params: {g: 4.7, w_self: 2.4, w_cross: -3.5}
+    inputs: {x_L: ir3_s.y, x_R: ir4_s.y}
+  ldr:
+    type: MinimalRecurrentController
+    params: {g: 4.7, w_self: 2.4, w_cross: -3.5}
+    inputs: {x_L: ldr1_s.y, x_R: ldr2_s.y}
+  orient:
+    type: Orienting
+    params:
+      w_ir: 1.0                  # [D] 1: a full obstacle detection reverses the opposite side
+      w_ldr: 1.0                 # [D] 1: a full left-right light difference reverses that side
+      ir_sides: [L, R, L, R]     # [D] IR1, IR3 left; IR2, IR4 right
+    inputs: {IR1: ir_front.y_L, IR2: ir_front.y_R, IR3: ir_legs.y_L, IR4: ir_legs.y_R,
+             LDR1: ldr.y_L, LDR2: ldr.y_R}

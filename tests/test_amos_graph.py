@@ -1,0 +1,225 @@
+"""The AMOS-WD06 controller as graph files (graphs/amos_wd06.yaml and its subgraphs), run
+open-loop: forced periods give the published gaits, raw sensor patterns select the Table 1
+periods through the preprocessing, and the command line runs it from recorded inputs."""
+from __future__ import annotations
+
+import functools
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from cpgflow.blocks.motor import CTR, LEGS
+from cpgflow.runtime import Graph
+from cpgflow.runtime.cli import main
+from cpgflow.runtime.graph import shipped_graphs_dir
+from cpgflow.runtime.model import InputSpec
+
+GRAPH_FILES = sorted(shipped_graphs_dir().glob("*.yaml"))
+AMOS = shipped_graphs_dir() / "amos_wd06.yaml"
+SENSORS = ("FC1", "FC2", "FC3", "FC4", "FC5", "FC6", "GR", "IM", "LDR1", "LDR2", "IR7", "AW", "UD",
+           "IR1", "IR2", "IR3", "IR4", "IR5", "IR6", "I")
+
+
+def test_the_controller_reads_the_20_sensors_and_writes_the_joint_targets():
+    g = Graph.load(AMOS)
+    assert sorted(g.inputs) == sorted(SENSORS)
+    assert all(spec.default is not None and spec.doc for spec in g.inputs.values())
+    flat = g.validate()
+    assert flat.port_of(flat.outputs["q"]).shape == (18,) and flat.port_of(flat.outputs["BJ"]).shape == ()
+    assert {"pre", "gait", "cpg", "post", "motor", "orient", "reflex"} <= set(flat.clusters)
+
+
+@pytest.mark.parametrize("path", GRAPH_FILES, ids=[p.stem for p in GRAPH_FILES])
+def test_every_graph_file_validates_and_draws(path: Path, tmp_path, capsys):
+    assert main(["validate", str(path)]) == 0
+    assert main(["draw", str(path), "-o", str(tmp_path / f"{path.stem}.svg")]) == 0
+    assert (tmp_path / f"{path.stem}.svg").read_text().lstrip().startswith(("<?xml", "<svg"))
+
+
+# ---- gaits at forced periods (spec §5) ---------------------------------------------------------
+
+def ctr_commands(p: int, ticks: int = 2500) -> np.ndarray:
+    """The CTr joint targets (ticks, 6) of legs R1..L3, the period forced to p, no robot."""
+    g = Graph.load(AMOS)
+    g.set_param("gait.selector.force", p)
+    return g.build().run(ticks)["joints.q"][:, 0, CTR]
+
+
+def lag(ctr: np.ndarray, leg: str, ref: str, T: int) -> float:
+    """How far leg runs behind ref, in cycles: the d that best gives leg(t) = ref(t − d), / T."""
+    a, b = ctr[:, LEGS.index(leg)], ctr[:, LEGS.index(ref)]
+    err = [np.sum((a[-T:] - b[len(b) - T - d:len(b) - d]) ** 2) for d in range(T)]
+    return int(np.argmin(err)) / T
+
+
+def cycles_apart(a: float, b: float) -> float:
+    return abs((a - b + 0.5) % 1.0 - 0.5)
+
+
+#: spec §5: the lags τ/T between neighbouring legs of a side and τ_L/T between the sides
+PUBLISHED = {4: (0.5, 0.5), 5: (0.33, 0.64), 9: (0.11, 0.53)}
+
+
+@functools.cache
+def gait(p: int) -> tuple[int, np.ndarray, dict[str, float]]:
+    """T, the CTr targets and each leg's lag behind R3, once the gait has locked."""
+    T = p * (2 * p + 1)
+    ctr = ctr_commands(p)
+    tail = ctr[-2 * T:]
+    assert np.allclose(tail[T:], tail[:T], atol=1e-9), f"p = {p}: not periodic with T = {T}"
+    shorter = [k for k in range(1, T) if T % k == 0 and np.allclose(tail[k:], tail[:-k], atol=1e-6)]
+    assert not shorter, f"p = {p}: period {shorter[0]} < T = {T}"
+    return T, ctr, {leg: lag(ctr, leg, "R3", T) for leg in LEGS}
+
+
+@pytest.mark.parametrize("p", sorted(PUBLISHED))
+def test_neighbouring_legs_and_the_two_sides_lag_as_published(p):
+    T, ctr, _ = gait(p)
+    tau, tau_L = PUBLISHED[p]
+    for front, hind in (("R2", "R3"), ("R1", "R2"), ("L2", "L3"), ("L1", "L2")):
+        assert cycles_apart(lag(ctr, front, hind, T), tau) < 0.05, (front, hind)
+    for left, right in zip(("L1", "L2", "L3"), ("R1", "R2", "R3")):
+        assert cycles_apart(lag(ctr, left, right, T), tau_L) < 0.05, (left, right)
+
+
+def test_p4_is_a_tripod():
+    _, _, lags = gait(4)
+    for leg in ("R1", "L2"):
+        assert cycles_apart(lags[leg], 0.0) < 0.05, leg       # in phase with R3
+    for leg in ("R2", "L1", "L3"):
+        assert cycles_apart(lags[leg], 0.5) < 0.05, leg       # in antiphase
+
+
+def test_p5_is_a_tetrapod():
+    _, _, lags = gait(5)
+    # three diagonal pairs, each stepping together, a third of a cycle after each other
+    pairs = (("R3", "L2"), ("R2", "L1"), ("R1", "L3"))
+    for a, b in pairs:
+        assert cycles_apart(lags[a], lags[b]) < 0.05, (a, b)
+    phases = sorted(lags[a] for a, _ in pairs)
+    assert all(cycles_apart(y - x, 1 / 3) < 0.05 for x, y in zip(phases, phases[1:]))
+
+
+def test_p9_is_a_back_to_front_wave_with_the_sides_in_antiphase():
+    _, _, lags = gait(9)
+    for side in "RL":
+        hind, middle, front = (lags[f"{side}{k}"] for k in (3, 2, 1))
+        assert 0 < (middle - hind) % 1 < 0.2 and 0 < (front - middle) % 1 < 0.2, side  # hind leg first
+    assert cycles_apart(lags["L3"], 0.5) < 0.05
+
+
+def test_resting_p1_holds_every_leg_still_and_down():
+    ctr = ctr_commands(1, 600)
+    assert np.ptp(ctr[-300:], axis=0).max() == 0.0
+    assert np.degrees(ctr[-1]).max() < 46.0  # CTr window 45..75 deg: 45 = leg down
+
+
+def test_period_is_forced_from_the_command_line(tmp_path, capsys):
+    out = tmp_path / "p5.npz"
+    assert main(["run", str(AMOS), "--ticks", "50", "--set", "gait.selector.force=5",
+                 "--record", str(out), "-q"]) == 0
+    with np.load(out) as rec:
+        assert (rec["gait.p"] == 5).all()
+
+
+def test_forced_selector_ignores_its_stimuli_in_both_modes(mode):
+    g = Graph()
+    g.inputs["light"] = InputSpec(dtype="float64")
+    g.add("sel", "PeriodSelector", {"force": 6}, inputs={"light": "inputs.light"})
+    g.probe("sel.p")
+    batch = 1 if mode == "single" else 3
+    rec = g.build(batch=batch, mode=mode).run(5, inputs={"light": np.ones(5)})
+    assert rec["sel.p"].shape == (5, batch) and (rec["sel.p"] == 6).all()
+
+
+# ---- period selection from raw sensor patterns (spec §6, §7) ---------------------------------
+
+#: raw sensor values held for the whole run (the rest at the graph's defaults: a robot standing
+#: on level floor in the dark) -> the period Table 1 gives
+PATTERNS = {
+    "level floor": ({}, 5),
+    "nothing specific: a gentle incline, neither level nor slope": ({"IM": 0.075}, 9),
+    "strong light": ({"LDR1": 0.9, "LDR2": 0.85}, 1),
+    "light on the left": ({"LDR1": 0.5}, 4),
+    "upward slope": ({"IM": 0.2}, 8),
+    "downward slope": ({"IM": -0.2}, 6),
+    "predator: auditory-wind": ({"AW": 1.0}, 4),
+    "predator: something close behind": ({"IR7": 0.8}, 4),
+    "rough: three feet in holes": ({"FC2": 0.0, "FC4": 0.0, "FC6": 0.0}, 8),
+    "rough: shaking body": ({"GR": 1.0}, 8),
+    "losing ground contact": ({f"FC{k}": 0.0 for k in range(1, 7)}, 0),
+    "upside-down: the period is kept": ({"UD": 1.0}, 9),
+    "strong light and a predator: the predator wins": ({"LDR1": 0.9, "AW": 1.0}, 4),
+}
+
+
+@pytest.fixture(scope="module")
+def patterns_run():
+    g = Graph.load(AMOS)
+    ticks, batch = 300, len(PATTERNS)
+    inputs = {}
+    for name, spec in g.inputs.items():
+        arr = np.full((ticks, batch), float(spec.default))
+        for b, (raw, _) in enumerate(PATTERNS.values()):
+            arr[:, b] = raw.get(name, arr[:, b])
+        inputs[name] = arr
+    return g.build(batch=batch).run(ticks, inputs=inputs)
+
+
+@pytest.mark.parametrize("name", PATTERNS)
+def test_selector_picks_the_table_1_period_from_raw_sensors(patterns_run, name):
+    b = list(PATTERNS).index(name)
+    assert patterns_run["gait.p"][-1, b] == PATTERNS[name][1]
+
+
+def test_the_predator_escape_outlasts_the_attack():
+    aw = np.zeros(300)
+    aw[50:104] = 1.0                                              # a 2 s attack
+    p = Graph.load(AMOS).build().run(300, inputs={"AW": aw})["gait.p"][:, 0]
+    assert (p[60:104] == 4).all()                                 # tripod escape at once
+    back = 104 + np.argmax(p[104:] != 4)
+    assert 2.0 < (back - 104) * 0.037 < 5.0 and p[back] == 5      # seconds later: level floor again
+
+
+def test_upside_down_holds_the_protective_posture(patterns_run):
+    b = list(PATTERNS).index("upside-down: the period is kept")
+    posture = np.tile([0.0, 1.0, -1.0], 6)
+    np.testing.assert_array_equal(patterns_run["reflex.m"][5:, b], np.broadcast_to(posture, (295, 18)))
+    walking = list(PATTERNS).index("level floor")
+    assert np.ptp(patterns_run["reflex.m"][-100:, walking, CTR]) > 1.0
+
+
+# ---- open-loop runs from recorded sensor signals --------------------------------------------
+
+def test_open_loop_run_from_an_input_file_records_the_joint_targets(tmp_path, capsys):
+    ticks = 400
+    light = np.where(np.arange(ticks) >= 200, 0.9, 0.0)              # a strong lamp at tick 200
+    sensors = tmp_path / "sensors.npz"
+    np.savez(sensors, LDR1=light, LDR2=light, FC1=np.ones(ticks))
+    out = tmp_path / "out.npz"
+    assert main(["run", str(AMOS), "--ticks", str(ticks), "--input", str(sensors),
+                 "--record", str(out), "-q"]) == 0
+    with np.load(out) as rec:
+        q, p = rec["joints.q"], rec["gait.p"][:, 0]
+        assert q.shape == (ticks, 1, 18) and rec["joints.backbone"].shape == (ticks, 1)
+        assert p[199] == 5 and p[-1] == 1                           # level floor, then resting
+        assert np.ptp(q[150:200, 0, CTR]) > 0.3 and np.ptp(q[-50:, 0], axis=0).max() == 0.0
+
+    # one recorded column per batch instance: (ticks, batch)
+    np.savez(sensors, IM=np.stack([np.zeros(ticks), np.full(ticks, 0.2)], axis=1))
+    assert main(["run", str(AMOS), "--ticks", "100", "--batch", "2", "--input", str(sensors),
+                 "--record", str(out), "-q"]) == 0
+    with np.load(out) as rec:
+        assert rec["joints.q"].shape == (100, 2, 18)
+        assert rec["gait.p"][-1].tolist() == [5, 8]
+
+
+def test_learning_variant_learns_the_slope_weight_only():
+    g = Graph.load(shipped_graphs_dir() / "amos_wd06_learning.yaml")
+    g.set_param("gait.error.I_d", 2.0)
+    ticks = 500
+    rec = g.build().run(ticks, inputs={"IM": np.full(ticks, 0.2), "I": np.full(ticks, 3.0)})
+    w, p = rec["gait.learner.w"][:, 0], rec["gait.p"][:, 0]
+    assert w[-1, 0] > 0.3 and w[-1, 1] == 0.0            # ω_IM grows, ω_GR (no gyro signal) not
+    assert p[0] == 4 and np.all(np.diff(p) >= 0) and p[-1] > 5   # v walks up the map v -> p
