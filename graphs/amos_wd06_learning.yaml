@@ -4,71 +4,16 @@
 # inclinometer and gyro signals of preprocessing and the motor current I.
 #
 # The upside-down reflex still holds the posture; the other Table 1 stimuli are not used here.
+extends: amos_wd06.yaml
 name: amos_wd06_learning
 doc: AMOS-WD06 controller with the learning neuron selecting the period (Steingrube et al. 2010).
-dt: 0.037                        # [G] s per control tick (27 Hz)
 
-inputs:  # FC1..UD: preprocessing; IR1..IR4, LDR1, LDR2: orienting; I: learning; IR5, IR6 unused
-  FC1: {default: 1.0, doc: "foot contact R1: 0..1, 1 = on the ground"}
-  FC2: {default: 1.0, doc: "foot contact R2: 0..1"}
-  FC3: {default: 1.0, doc: "foot contact R3: 0..1"}
-  FC4: {default: 1.0, doc: "foot contact L1: 0..1"}
-  FC5: {default: 1.0, doc: "foot contact L2: 0..1"}
-  FC6: {default: 1.0, doc: "foot contact L3: 0..1"}
-  GR: {default: 0.0, unit: rad/s, doc: "gyro: body tilt rate"}
-  IM: {default: 0.0, unit: rad, doc: "inclinometer: body pitch, nose up +"}
-  LDR1: {default: 0.0, doc: "light, front left: intensity 0..1"}
-  LDR2: {default: 0.0, doc: "light, front right: intensity 0..1"}
-  IR7: {default: 0.0, doc: "infra-red rear: proximity 0..1, 1 = touching"}
-  AW: {default: 0.0, doc: "auditory-wind detector: 0 or 1"}
-  UD: {default: 0.0, doc: "upside-down detector: 0 or 1"}
-  IR1: {default: 0.0, doc: "infra-red front left: proximity 0..1"}
-  IR2: {default: 0.0, doc: "infra-red front right: proximity 0..1"}
-  IR3: {default: 0.0, doc: "infra-red at the left front leg: proximity 0..1"}
-  IR4: {default: 0.0, doc: "infra-red at the right front leg: proximity 0..1"}
-  IR5: {default: 0.0, doc: "infra-red left middle leg: switched off, unused"}
-  IR6: {default: 0.0, doc: "infra-red right middle leg: switched off, unused"}
+inputs:
   I: {default: 0.0, unit: A, doc: "total motor current (the learning neuron's error)"}
 
-outputs:
-  q: joints.q
-  BJ: joints.backbone
-
 blocks:
-  pre:
-    graph: preprocessing.yaml
-    inputs: {FC1: inputs.FC1, FC2: inputs.FC2, FC3: inputs.FC3, FC4: inputs.FC4, FC5: inputs.FC5,
-             FC6: inputs.FC6, GR: inputs.GR, IM: inputs.IM, LDR1: inputs.LDR1, LDR2: inputs.LDR2,
-             IR7: inputs.IR7, AW: inputs.AW, UD: inputs.UD}
-  gait:
+  gait:                          # replaces the fixed selector of amos_wd06.yaml
     graph: gait_learning.yaml
     inputs: {pitch: pre.pitch, gyro: pre.gyro, I: inputs.I}
-  cpg:
-    graph: cpg.yaml
-    inputs: {p: gait.p}
-  post:
-    graph: postprocessing.yaml
-    inputs: {x1: cpg.x1, x2: cpg.x2, p: gait.p}
-  orient:
-    graph: orienting.yaml
-    inputs: {IR1: inputs.IR1, IR2: inputs.IR2, IR3: inputs.IR3, IR4: inputs.IR4,
-             LDR1: inputs.LDR1, LDR2: inputs.LDR2}
-  motor:
-    graph: motor_control.yaml
-    inputs: {c_A: post.post1, c_B: post.post2, u_L: orient.u_L, u_R: orient.u_R}
-  reflex:
-    graph: reflex.yaml
-    inputs: {m: motor.m, UD: pre.upside_down}
-  joints:
-    type: JointMapping           # the robot model decides the final windows [D]
-    params:
-      tc_front: [0.0, 50.0]      # [G] AMOS II window, deg, for commands −1 .. +1
-      tc_middle: [-30.0, 20.0]   # [G]
-      tc_hind: [-60.0, -10.0]    # [G]
-      ctr: [45.0, 75.0]          # [G]
-      fti: [-130.0, -120.0]      # [G]
-      backbone: 0.0              # [G] the backbone joint is held still
-    inputs: {m: reflex.m}
 
-probes: [gait.p, gait.v, gait.e, gait.learner.w, cpg.mu, cpg.x1, cpg.x2, post.post1, post.post2,
-         motor.psn.n10, motor.psn.n11, orient.u_L, orient.u_R, reflex.m, joints.q, joints.backbone]
+probes: [gait.v, gait.e, gait.learner.w]

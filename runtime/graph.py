@@ -109,7 +109,21 @@ class Graph:
             spec = GraphSpec.model_validate(data)
         except ValidationError as exc:
             raise _spec_error(exc, pos) from None
-        g = cls(spec.name, spec.doc, spec.dt)
+        stack = _stack + (path.resolve(),)
+        if spec.extends is not None:
+            g = _load_graph_file(spec.extends, path, pos.at(("extends",)), stack)
+            g.name, g.doc = spec.name or g.name, spec.doc or g.doc
+            g.dt = spec.dt if spec.dt is not None else g.dt
+            for i, name in enumerate(spec.remove):
+                if name not in g.nodes:
+                    raise GraphError(f"remove: base graph '{g.label}' has no block '{name}'",
+                                     pos.at(("remove", i)))
+                del g.nodes[name]
+        elif spec.remove:
+            raise GraphError("'remove' needs 'extends' (a base graph to remove blocks from)",
+                             pos.at(("remove",), key=True))
+        else:
+            g = cls(spec.name, spec.doc, spec.dt)
         g.source, g.pos = path, pos
         for name, ispec in spec.inputs.items():
             _check_name(name, pos.at(("inputs", name), key=True), "graph input")
@@ -120,10 +134,10 @@ class Graph:
                         bspec.doc, pos=pos, path=("blocks", name))
             if bspec.graph is not None:
                 node.graph_file = bspec.graph
-                node.graph = _load_subgraph(bspec.graph, path, node, _stack + (path.resolve(),))
+                node.graph = _load_graph_file(bspec.graph, path, node.where("graph"), stack)
             g.nodes[name] = node
-        g.outputs = dict(spec.outputs)
-        g.probes = list(spec.probes)
+        g.outputs.update(spec.outputs)
+        g.probes += [p for p in spec.probes if p not in g.probes]
         return g
 
     # ----- editing ----------------------------------------------------------------------------
@@ -421,17 +435,17 @@ def _check_name(name: Any, where: Location | None, what: str) -> None:
         raise GraphError(f"'{name}' is reserved (sources 'inputs.NAME' name the graph's inputs)", where)
 
 
-def _load_subgraph(file: str, including: Path, node: Node, stack: tuple) -> Graph:
-    candidates = [including.parent / file, shipped_graphs_dir() / file]
-    for cand in candidates:
+def _load_graph_file(file: str, including: Path, where: Location | None, stack: tuple) -> Graph:
+    """A subgraph or base graph named in ``including``: next to it, else among the shipped graphs."""
+    for cand in (including.parent / file, shipped_graphs_dir() / file):
         if cand.exists():
             if cand.resolve() in stack:
                 chain = " -> ".join(p.name for p in stack + (cand.resolve(),))
-                raise GraphError(f"subgraph include cycle: {chain}", node.where("graph"))
+                raise GraphError(f"graph include cycle: {chain}", where)
             data, pos = load_yaml_file(cand)
             return Graph.from_data(data, pos, cand, stack)
-    raise GraphError(f"subgraph file '{file}' not found (looked in {including.parent} and the "
-                     f"shipped graphs)", node.where("graph"))
+    raise GraphError(f"graph file '{file}' not found (looked in {including.parent} and the "
+                     f"shipped graphs)", where)
 
 
 def _spec_error(exc: ValidationError, pos: Positions) -> GraphError:

@@ -70,6 +70,9 @@ class GraphSpec(BaseModel):
     """A cpgflow graph file."""
 
     model_config = ConfigDict(extra="forbid", title="cpgflow graph")
+    extends: str | None = Field(None, description="start from this graph file: a block of the same "
+                                "name replaces the base's, inputs/outputs are merged, probes added")
+    remove: list[str] = Field(default_factory=list, description="with extends: base blocks to drop")
     name: str | None = None
     doc: str | None = None
     dt: float | None = Field(None, gt=0, description="seconds per tick of the base clock")

@@ -2,6 +2,8 @@
 exact message and location (tests/graphs/invalid/NAME.expected), exit code 2, no traceback."""
 from pathlib import Path
 
+import numpy as np
+
 import pytest
 
 from cpgflow.runtime import Graph
@@ -75,3 +77,22 @@ def test_a_saved_copy_keeps_shipped_subgraphs_by_name(tmp_path):
     g.save(tmp_path / "elsewhere" / "copy.yaml")
     assert Graph.load(tmp_path / "elsewhere" / "copy.yaml").to_dict()["blocks"]["loop"] == \
         {"graph": "recurrent_loop.yaml"}
+
+
+def test_a_variant_extends_its_base_graph():
+    base = Graph.load(GRAPHS / "valid" / "loop.yaml")
+    variant = Graph.load(GRAPHS / "valid" / "loop_variant.yaml")
+    assert variant.label == "loop_variant"
+    assert variant.nodes["neuron"].type == "SigmoidNeuron" and variant.nodes["gain"].rate == 2
+    assert set(variant.nodes) == set(base.nodes)
+    assert variant.probes == ["neuron.y", "sum.y", "gain.y"]
+    rec = variant.build().run(20)
+    y, s = rec["neuron.y"][:, 0], rec["sum.y"][:, 0]
+    assert np.allclose(y[1:], 1 / (1 + np.exp(-s[:-1])))
+
+
+def test_the_learning_controller_is_the_fixed_one_with_another_gait_module():
+    fixed, learning = Graph.load("amos_wd06.yaml"), Graph.load("amos_wd06_learning.yaml")
+    differ = {n for n in fixed.nodes if fixed.to_dict()["blocks"][n] != learning.to_dict()["blocks"][n]}
+    assert differ == {"gait"}
+    assert learning.nodes["gait"].graph.label != fixed.nodes["gait"].graph.label

@@ -160,7 +160,7 @@ def test_api_edits_round_trip_through_yaml(tmp_path):
     assert np.array_equal(again.build().run(30)["neuron.y"], loop_graph(0.7).build().run(30)["neuron.y"])
 
 
-@pytest.mark.parametrize("name", ["loop", "composed", "neuron_pair", "import_path"])
+@pytest.mark.parametrize("name", ["loop", "composed", "neuron_pair", "import_path", "loop_variant"])
 def test_load_save_load_gives_the_same_graph(tmp_path, name):
     src = GRAPHS / "valid" / f"{name}.yaml"
     g = Graph.load(src)

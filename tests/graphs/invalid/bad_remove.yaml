@@ -1,0 +1,2 @@
+extends: ../valid/loop.yaml
+remove: [gian]

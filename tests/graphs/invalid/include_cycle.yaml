@@ -1,0 +1,1 @@
+extends: include_cycle.yaml
