@@ -25,18 +25,41 @@ def _where_single(cond, a, b):
     return a if cond else b
 
 
+# Clipping, min and max are exact (no rounding), so plain comparisons on scalars give the same
+# values as numpy's kernels; calling numpy on a Python float costs ~5 µs, a comparison ~50 ns.
+_SCALARS = (float, int, np.floating, np.integer)
+
+
+def _clip_single(x, lo, hi):
+    if isinstance(x, _SCALARS):
+        return hi if x > hi else lo if x < lo else x
+    return np.clip(x, lo, hi)
+
+
+def _maximum_single(a, b):
+    if isinstance(a, _SCALARS) and isinstance(b, _SCALARS):
+        return a if a >= b else b
+    return np.maximum(a, b)
+
+
+def _minimum_single(a, b):
+    if isinstance(a, _SCALARS) and isinstance(b, _SCALARS):
+        return a if a <= b else b
+    return np.minimum(a, b)
+
+
+def _stack_single(xs):
+    return np.array(xs) if all(isinstance(x, _SCALARS) for x in xs) else np.stack(xs, axis=-1)
+
+
 _COMMON = dict(
     {name: getattr(np, name) for name in _TRANSCENDENTAL},
     sigmoid=_sigmoid,
-    clip=np.clip,
-    maximum=np.maximum,
-    minimum=np.minimum,
     floor=np.floor,
     sign=np.sign,
     any=lambda a: np.any(a, axis=-1),
     all=lambda a: np.all(a, axis=-1),
     sum=lambda a: np.sum(a, axis=-1),
-    stack=lambda xs: np.stack(xs, axis=-1),
     zeros_like=np.zeros_like,
     asarray=np.asarray,
 )
@@ -45,6 +68,10 @@ batched = SimpleNamespace(
     **_COMMON,
     where=np.where,
     abs=np.abs,
+    clip=np.clip,
+    maximum=np.maximum,
+    minimum=np.minimum,
+    stack=lambda xs: np.stack(xs, axis=-1),
     any_instance=lambda a: bool(np.any(a)),  # does any instance meet a per-instance condition?
     name="batched",
 )
@@ -53,6 +80,10 @@ single = SimpleNamespace(
     **_COMMON,
     where=_where_single,
     abs=abs,
+    clip=_clip_single,
+    maximum=_maximum_single,
+    minimum=_minimum_single,
+    stack=_stack_single,
     any_instance=bool,
     name="single",
 )
