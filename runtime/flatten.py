@@ -204,22 +204,8 @@ def _bad_param(exc: ParameterError, params: dict[str, Any]) -> str | None:
 
 def _infer_top_inputs(top: _Scope, flat: FlatGraph) -> None:
     """Dtype/shape of the graph's own inputs: declared, else taken from the first consumer."""
-    consumers: dict[str, Port] = {}
-    for name, node in top.graph.nodes.items():
-        fb = flat.blocks.get(name)
-        for port, ref in node.inputs.items():
-            head, iname = ref.split(".", 1) if ref.count(".") == 1 else ("", "")
-            if head == "inputs" and fb is not None and port in fb.in_ports:
-                consumers.setdefault(iname, fb.in_ports[port])
-        if node.is_subgraph:
-            for port, ref in node.inputs.items():
-                head, _, iname = ref.partition(".")
-                if head == "inputs":
-                    inner = _first_consumer(top.subscopes[name], port, flat)
-                    if inner is not None:
-                        consumers.setdefault(iname, inner)
     for name, spec in top.graph.inputs.items():
-        like = consumers.get(name)
+        like = _first_consumer(top, name, flat)
         dtype = spec.dtype or (like.dtype if like else "float64")
         shape = tuple(spec.shape) if spec.shape is not None else (like.shape if like else ())
         flat.inputs[name] = Port(name, dtype, shape, spec.unit, None, spec.doc or "", spec.default)
