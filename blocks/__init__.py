@@ -15,10 +15,11 @@ from .psn import PSN
 from .reflex import UpsideDownReflex
 from .selector import PeriodSelector
 from .sources import Replay
+from .vectors import Concat, Norm, Pick
 from .vrn import VRN, Orienting
 
 __all__ = ["Constant", "Gain", "Sum", "Product", "UnitDelay", "TanhNeuron", "SigmoidNeuron", "Replay"]
-__all__ += ["ChaosCPG", "SO2Oscillator"]
+__all__ += ["ChaosCPG", "SO2Oscillator", "Pick", "Norm", "Concat"]
 __all__ += ["SensorScale", "HysteresisNeuron", "LowPassNeuron", "ThresholdDetector", "MinimalRecurrentController",
             "PeriodSelector", "PostHysteresis", "PostIntegrator", "PSN", "VRN", "Orienting", "MotorNeurons",
             "DelayLine", "SwingGate", "JointMapping", "UpsideDownReflex", "CurrentError", "LearningNeuron"]

@@ -10,7 +10,7 @@ import importlib
 from dataclasses import dataclass
 from typing import Callable
 
-MODULES = ("fig2",)
+MODULES = ("fig2", "closed_loop")
 
 
 @dataclass(frozen=True)

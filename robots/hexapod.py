@@ -23,6 +23,7 @@ from __future__ import annotations
 import math
 import os
 import tempfile
+import time
 from typing import Iterator
 
 import numpy as np
@@ -76,6 +77,10 @@ class Leg(_Model):
     foot_radius: float = Field(0.015, gt=0, description="sphere foot, m")
     foot_mass: float = Field(0.01, gt=0)
     foot_friction: float = Field(1.0, ge=0, description="lateral friction of the rubber foot")
+    #: pybullet's positional friction correction on the feet: without it a standing robot creeps
+    #: (0.5 cm/s at 20 solver iterations, 1.6 mm/s at 50) because the solver never quite
+    #: cancels the tangential velocity of a loaded foot
+    friction_anchor: bool = Field(True, description="anchor the feet's static friction")
 
 
 class Servo(_Model):
@@ -275,6 +280,7 @@ class Hexapod:
 
         self.params = p = params or HexapodParams()
         self.world = _worlds.resolve(world)
+        self.gui = gui
         self.cid = cid = pybullet.connect(pybullet.GUI if gui else pybullet.DIRECT)
         pybullet.setPhysicsEngineParameter(fixedTimeStep=p.physics.time_step, numSubSteps=0,
                                            numSolverIterations=p.physics.solver_iterations,
@@ -313,7 +319,8 @@ class Hexapod:
         for link in self.link.values():
             pybullet.setCollisionFilterGroupMask(robot, link, ROBOT_GROUP, 0xFFFF, physicsClientId=cid)
         for link in self.foot_links:
-            pybullet.changeDynamics(robot, link, lateralFriction=p.leg.foot_friction, physicsClientId=cid)
+            pybullet.changeDynamics(robot, link, lateralFriction=p.leg.foot_friction,
+                                    frictionAnchor=int(p.leg.friction_anchor), physicsClientId=cid)
         servos = [p.leg_servo] * 18 + [p.backbone_servo]
         for j, q, servo in zip(self.joint_index, p.neutral_pose(), servos):
             pybullet.resetJointState(robot, j, q, physicsClientId=cid)
@@ -355,13 +362,29 @@ class Hexapod:
             pybullet.stepSimulation(physicsClientId=self.cid)
         self.tick += 1
         self.reading = self.sensors.read()
+        if self.gui:
+            self._pace()
         return self.reading
+
+    def _pace(self) -> None:
+        """With a window, hold the simulation to real time (headless runs go as fast as they can)."""
+        now = time.perf_counter()
+        if self.tick == 1:
+            self._wall0 = now - self.params.physics.control_dt
+        ahead = self._wall0 + self.time - now
+        if ahead > 0:
+            time.sleep(ahead)
 
     # ----- state -------------------------------------------------------------------------------
     def base_pose(self) -> tuple[np.ndarray, np.ndarray]:
         """Position (m) and orientation quaternion (x, y, z, w) of the rear segment (the base)."""
         pos, orn = pybullet.getBasePositionAndOrientation(self.robot, physicsClientId=self.cid)
         return np.array(pos), np.array(orn)
+
+    def pose(self) -> np.ndarray:
+        """x, y, z (m) of the base in the world and its heading (yaw, rad): for recordings."""
+        pos, orn = pybullet.getBasePositionAndOrientation(self.robot, physicsClientId=self.cid)
+        return np.array([*pos, pybullet.getEulerFromQuaternion(orn)[2]])
 
     def joint_states(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Positions (rad), velocities (rad/s) and applied motor torques (N·m), command order."""

@@ -101,24 +101,10 @@ def cmd_run(args) -> int:
 
 
 def main_job(args) -> int:
-    """`cpgflow run` without a graph: the project's main job (the paper's Fig. 2, for now)."""
-    from cpgflow.experiments import load_all
-    exps = load_all()
-    names = [n for n in ("fig2a", "fig2b", "fig2c") if n in exps]
-    if not names:
-        raise CpgflowError("no graph given (usage: cpgflow run GRAPH --ticks N)")
-    out = Path(args.out or "runs/main")
-    for name in names:
-        parser = argparse.ArgumentParser(prog=f"cpgflow experiment {name}")
-        exps[name].add_arguments(parser)
-        ns = parser.parse_args([])
-        ns.out, ns.quiet = out / name, args.quiet
-        start = time.perf_counter()
-        code = exps[name].run(ns)
-        if code:
-            return code
-        print(f"{name}: {time.perf_counter() - start:.1f} s -> {ns.out}")
-    return 0
+    """`cpgflow run` without a graph: the project's main job, the closed-loop AMOS-WD06 walking
+    its world headless into a run folder (``cpgflow.experiments.closed_loop``)."""
+    from cpgflow.experiments import closed_loop
+    return closed_loop.main_job(args, sets=_parse_set(args.set))
 
 
 def cmd_schema(args) -> int:
@@ -202,7 +188,8 @@ def build_parser() -> argparse.ArgumentParser:
     common(sp)
     sp.set_defaults(func=cmd_draw)
 
-    sp = sub.add_parser("run", help="run a graph for N ticks (no graph: the main job)")
+    sp = sub.add_parser("run", help="run a graph for N ticks (no graph: the main job, the closed-loop "
+                                    "robot in the parcours)")
     sp.add_argument("graph", nargs="?")
     sp.add_argument("--ticks", type=int, default=1000)
     sp.add_argument("--record", help="save the probed ports to this .npz")
@@ -211,7 +198,10 @@ def build_parser() -> argparse.ArgumentParser:
     sp.add_argument("--input", help=".npz with one array per graph input, shape (ticks, [batch,] ...)")
     sp.add_argument("--batch", type=int, default=1, help="independent instances to run at once")
     sp.add_argument("--seed", type=int, default=0)
-    sp.add_argument("--out", help="main job only: output folder")
+    sp.add_argument("--out", help="main job only: output folder (default runs/main)")
+    sp.add_argument("--world", help="main job only: a shipped world or a world YAML file (default parcours)")
+    sp.add_argument("--seconds", type=float, help="main job only: simulated seconds (default 600)")
+    sp.add_argument("--gui", action="store_true", help="main job only: show the pybullet window")
     common(sp)
     sp.set_defaults(func=cmd_run)
 

@@ -240,3 +240,15 @@ def test_robot_block_runs_in_a_graph_without_feedthrough(mode):
     assert fc.shape == (ticks(1.0), batch) and im.shape == (ticks(1.0), batch, 2)
     assert (fc[0] == 0).all() and (fc[-1] > 0.08 * WEIGHT).all()   # tick 0 shows the state at load
     assert (ir[-1] < 0.6).all()
+
+
+def test_tilting_the_robot_raises_the_inclinometer_pitch():
+    with Hexapod() as robot:
+        level = stand(robot, 0.5)[-1]["IM"][0]
+        pos, _ = robot.base_pose()
+        pybullet.resetBasePositionAndOrientation(robot.robot, [pos[0], pos[1], pos[2] + 0.05],
+                                                 pybullet.getQuaternionFromEuler([0, -0.3, 0]),
+                                                 physicsClientId=robot.cid)
+        tilted = robot.step(PARAMS.neutral_pose())["IM"][0]
+    assert abs(level) < 0.05
+    assert tilted == pytest.approx(0.3, abs=0.05)   # nose up by 0.3 rad
