@@ -176,3 +176,16 @@ def test_every_forced_gait_walks_forward_in_20_s_tripod_fastest_slow_wave_slowes
     assert speeds[4] > speeds[5] > speeds[6] > speeds[8] > speeds[9] > 0.005, speeds
     assert (tmp_path / "gaits.png").stat().st_size > 0
 
+
+
+def test_the_main_job_with_its_defaults_crosses_the_parcours(tmp_path, monkeypatch):
+    """`cpgflow run` exactly as the README's first command runs it (600 simulated seconds)."""
+    monkeypatch.chdir(tmp_path)
+    assert main(["run", "--quiet"]) == 0
+    out = tmp_path / "runs" / "main"
+    for name in ("recording.npz", "summary.json", "trajectory.png", "period.png", "footfall.png"):
+        assert (out / name).stat().st_size > 0, name
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["status"] == "completed" and summary["simulated_s"] == pytest.approx(600, abs=0.04)
+    assert summary["falls"] == 0
+    assert summary["forward_x_m"] > 5.0   # past the rough terrain and down the slope
