@@ -1,4 +1,4 @@
-"""The ``cpgflow`` command line: validate, draw, run, schema, blocks, experiment.
+"""The cpgflow command line: validate, draw, run, schema, blocks, scenario, experiment.
 
 Bad input (a graph file, a parameter, an input file) prints ``file:line:col: message`` and
 exits with 2, without a traceback.
@@ -169,6 +169,11 @@ def cmd_experiment(args) -> int:
 # ----- parser -----------------------------------------------------------------------------------
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="cpgflow", description=__doc__.splitlines()[0])
+    from importlib.metadata import PackageNotFoundError, version
+    try:
+        p.add_argument("--version", action="version", version=f"cpgflow {version('cpgflow')}")
+    except PackageNotFoundError:  # running from a source tree that is not installed
+        pass
     sub = p.add_subparsers(dest="command", required=True)
 
     def common(sp, sets=True):
