@@ -6,8 +6,11 @@ import time
 
 
 class Progress:
-    def __init__(self, total: int, label: str = "", enabled: bool = True, stream=None):
+    def __init__(self, total: int, label: str = "", enabled: bool = True, stream=None,
+                 seconds_per_step: float | None = None):
+        """``seconds_per_step`` (a graph's ``dt``) shows simulated seconds instead of steps."""
         self.total, self.label = max(int(total), 1), label
+        self.dt = seconds_per_step
         self.stream = stream or sys.stderr
         self.enabled = enabled
         self.start = time.perf_counter()
@@ -24,7 +27,9 @@ class Progress:
         elapsed = now - self.start
         eta = elapsed / frac - elapsed if frac > 0 else 0.0
         bar = "#" * int(30 * frac) + "-" * (30 - int(30 * frac))
-        self.stream.write(f"\r{self.label} [{bar}] {100 * frac:5.1f}%  {done}/{self.total}  "
+        count = f"{done * self.dt:.1f}/{self.total * self.dt:.1f} s simulated" if self.dt else \
+            f"{done}/{self.total}"
+        self.stream.write(f"\r{self.label} [{bar}] {100 * frac:5.1f}%  {count}  "
                           f"{elapsed:6.1f}s elapsed, {eta:6.1f}s left ")
         self.stream.flush()
 

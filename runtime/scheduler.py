@@ -417,8 +417,8 @@ class Simulator:
         plan = self._plans[bool(record)]
         t0 = self.t
         step = chunk or (max(1, ticks // 200) if progress else ticks)
-        bar = Progress(ticks, label=progress if isinstance(progress, str) else "ticks",
-                       enabled=bool(progress))
+        bar = Progress(ticks, label=progress if isinstance(progress, str) else self.graph.label,
+                       enabled=bool(progress), seconds_per_step=self.graph.dt)
         done = 0
         self.partial = None
         try:
