@@ -1,6 +1,10 @@
 # Gait selection by the learning neuron (spec §8 [P]): v = Σ ω_k s_k picks p through a fixed
 # monotone map, and ω grows with the product of sensor and motor-current error until v selects
 # a gait that costs no more current than the tripod gait on flat ground.
+#
+# Units: the current sensor is read as a fraction of its 20 A full scale (a ±20 A Hall sensor; the
+# robot draws 1.8 A standing, 3.5-4.1 A walking on level floor, up to 8.6 A on rough ground), so
+# the error and the dead zone Θ = 0.01 [P] are in those units: Θ is 0.2 A.
 name: gait_learning
 doc: Filtered pitch, gyro and motor current -> the CPG's target period p, learned.
 
@@ -15,28 +19,40 @@ outputs:
   e: error.e
 
 blocks:
-  s_IM:                          # the slope sensor s_s: 0 on level floor, 1 on a steep upslope
-    type: SensorScale
-    params: {in_range: [0.0, 0.2], out_range: [0.0, 1.0]}   # [D] 0 .. 0.2 rad (11.5°) nose up
+  s_IM:                          # the slope sensor s_s: the inclinometer "triggered on the slope" [P]
+    type: ThresholdDetector      # 0 on level floor, 1 nose up, so v jumps straight to ω_IM
+    params:
+      threshold: 0.12            # [D] 0.12 rad = 6.9° nose up: the whole body on the slope, past
+      release: 0.09              # [D] 0.09 rad = 5.2°    the foot, where climbing on costs extra
     inputs: {x: inputs.pitch}
-  s_GR:                          # the gyro sensor s_g: uncorrelated with the slope, stays near 0
+  s_GR:                          # the gyro sensor s_g: a body shaking more than walking does
+    type: SensorScale            # (rough ground); on a smooth slope it stays near 0
+    params: {in_range: [0.1, 1.1], out_range: [0.0, 1.0]}   # [D] 0.1 .. 1.1 rad/s: walking on
+    inputs: {x: inputs.gyro}                                  # level floor or a slope reads 0.03-0.2
+  current:                       # the current sensor: A -> fraction of full scale
     type: SensorScale
-    params: {in_range: [0.0, 1.0], out_range: [0.0, 1.0]}   # [D] 0 .. 1 rad/s
-    inputs: {x: inputs.gyro}
+    params: {in_range: [0.0, 20.0], out_range: [0.0, 1.0]}  # [D] 20 A full scale
+    inputs: {x: inputs.I}
   error:
     type: CurrentError
     params:
-      I_d: 2.0                   # [D] placeholder, A: measure the mean I of the tripod gait on flat ground
+      I_d: 0.1765                # the tripod on level floor: 3.53 A, measured (`cpgflow experiment
+                                 # learning` measures it again and sets it)
       window: 540                # [P] 20 s = 540 ticks of 0.037 s
-      theta: 0.01                # [P] dead zone Θ of the error
-    inputs: {I: inputs.I}
+      theta: 0.01                # [P] dead zone Θ of the error (0.2 A)
+    inputs: {I: current.y}
   learner:
     type: LearningNeuron
     params:
       sensors: [IM, GR]
-      alpha: 0.001               # [D] learning rate per tick, α ≪ 1
-      thresholds: [0.2, 0.4, 0.6, 0.8]   # [D] the fixed, arbitrary map v -> p [P]: below 0.2 p = 4,
-      periods: [4, 5, 6, 8, 9]           # then 5, 6, 8, and 9 from v = 0.8 on
+      alpha: 0.005               # [D] learning rate per tick, α ≪ 1: an error of 0.02 (0.4 A)
+                                 # moves v by 0.1 in 37 s on the slope
+      # [D] the fixed, arbitrary map v -> p [P]: below 0.2 p = 4, then 5, 6, 8, and 9 from
+      # v = 0.9 on. Learning stops in whichever band its zero-error gait has; the last but one
+      # band is wider than the others so that a weight stored just inside it keeps its gait on
+      # the next visit, whose first 20 s on the slope add the cost of climbing onto it (v + 0.1)
+      thresholds: [0.2, 0.4, 0.6, 0.9]
+      periods: [4, 5, 6, 8, 9]
       w0: [0.0, 0.0]             # [D] untrained weights (weights_file: a stored map instead)
       learn: true
     inputs: {IM: s_IM.y, GR: s_GR.y, e: error.e}

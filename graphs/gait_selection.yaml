@@ -23,9 +23,13 @@ blocks:
   selector:
     type: PeriodSelector
     params:
-      # [D] highest first: protect the robot, then escape, then the light, then the terrain
+      # [D] highest first: protect the robot, then escape, then the light, then the terrain.
+      # Rough ground ranks above the downward slope (the spec's suggestion has it below): a foot
+      # in a hole tips the body 7-9° nose down for a second, and a downward-slope detection
+      # there switched the fast wave off on rough ground; on a real slope the feet find the
+      # ground again within seconds of its crest, rough clears and the transition gait follows
       priority: [upside_down, losing_contact, predator, strong_light, light, up_slope,
-                 down_slope, rough, level_floor]
+                 rough, down_slope, level_floor]
       thresholds: {}             # [D] every detector active above 0.5 (they are 0/1 flags)
       default_period: 9          # [P] no specific input: slow wave gait
       p0: 9                      # [D] 9: the default gait until the first decision

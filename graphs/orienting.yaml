@@ -3,8 +3,10 @@
 # controller [G]: self weight > 1 holds a detection, cross inhibition picks one side.
 #
 # Raw units assumed: IR1..IR4 normalised proximity in [0, 1] (1 = touching), LDR1, LDR2
-# normalised light intensity in [0, 1]; both are scaled onto [−1, 1] (−1 = nothing sensed).
-# From rest, a controller switches on above a scaled input of −0.23, a raw value of 0.38.
+# normalised light intensity in [0, 1] (0..500 lx); both are scaled onto [−1, 1] (−1 = nothing
+# sensed). From rest (the other side off, so its cross connection excites), an IR controller
+# switches on above a scaled input of −0.57: a proximity of 0.22, 0.39 m with the sensor
+# interface's 0.5 m range.
 name: orienting
 doc: IR1..IR4 and LDR1, LDR2 -> the steering inputs u_L, u_R of the VRNs.
 
@@ -26,8 +28,10 @@ blocks:
   ir2_s: {type: SensorScale, params: {in_range: [0, 1], out_range: [-1, 1]}, inputs: {x: inputs.IR2}}
   ir3_s: {type: SensorScale, params: {in_range: [0, 1], out_range: [-1, 1]}, inputs: {x: inputs.IR3}}
   ir4_s: {type: SensorScale, params: {in_range: [0, 1], out_range: [-1, 1]}, inputs: {x: inputs.IR4}}
-  ldr1_s: {type: SensorScale, params: {in_range: [0, 1], out_range: [-1, 1]}, inputs: {x: inputs.LDR1}}
-  ldr2_s: {type: SensorScale, params: {in_range: [0, 1], out_range: [-1, 1]}, inputs: {x: inputs.LDR2}}
+  # [D] light 0..0.12 (0..60 lx) onto −1..1: a side counts as lit above 30 lx, the level at which
+  # the gait selector sees light (preprocessing.yaml light_L), and is fully lit from 45 lx on
+  ldr1_s: {type: SensorScale, params: {in_range: [0, 0.12], out_range: [-1, 1]}, inputs: {x: inputs.LDR1}}
+  ldr2_s: {type: SensorScale, params: {in_range: [0, 0.12], out_range: [-1, 1]}, inputs: {x: inputs.LDR2}}
   ir_front:                      # [G] AMOS II values g 4.7, self 2.4, cross −3.5
     type: MinimalRecurrentController
     params: {g: 4.7, w_self: 2.4, w_cross: -3.5}
@@ -36,15 +40,20 @@ blocks:
     type: MinimalRecurrentController
     params: {g: 4.7, w_self: 2.4, w_cross: -3.5}
     inputs: {x_L: ir3_s.y, x_R: ir4_s.y}
+  # [D] the light pair without recurrence (self 0, cross 0: y = tanh(4.7·x) per side). With the
+  # [G] weights a side that wins holds even when both LDRs are lit, so near a lamp the robot kept
+  # turning on the spot; without them it turns toward the lit side until both are lit, then walks
+  # straight at the lamp
   ldr:
     type: MinimalRecurrentController
-    params: {g: 4.7, w_self: 2.4, w_cross: -3.5}
+    params: {g: 4.7, w_self: 0.0, w_cross: 0.0}
     inputs: {x_L: ldr1_s.y, x_R: ldr2_s.y}
   orient:
     type: Orienting
     params:
       w_ir: 1.0                  # [D] 1: a full obstacle detection reverses the opposite side
-      w_ldr: 1.0                 # [D] 1: a full left-right light difference reverses that side
+      w_ldr: 0.5                 # [D] 0.5: a full left-right light difference stops that side (u = 0),
+                                 # so the robot pivots toward the lamp while the other side walks
       ir_sides: [L, R, L, R]     # [D] IR1, IR3 left; IR2, IR4 right
     inputs: {IR1: ir_front.y_L, IR2: ir_front.y_R, IR3: ir_legs.y_L, IR4: ir_legs.y_R,
              LDR1: ldr.y_L, LDR2: ldr.y_R}

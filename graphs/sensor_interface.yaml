@@ -4,7 +4,7 @@
 #
 #   FC1..FC6  N (normal force on the foot)  -> [0, 1], 1 = foot on the ground
 #   LDR1/2    lx                            -> [0, 1] normalised intensity
-#   IR1..IR7  m (0.8 m = nothing seen)      -> [0, 1] proximity, 1 = touching
+#   IR1..IR7  m (0.8 m = nothing seen)      -> [0, 1] proximity over 0.5 m, 1 = touching
 #   GR        rad/s (roll, pitch, yaw rate) -> rad/s tilt rate √(roll² + pitch²)
 #   IM        rad (pitch, roll)             -> rad pitch, nose up +
 #   I, AW, UD                               -> unchanged (A, 0..1, 0/1)
@@ -70,14 +70,17 @@ blocks:
   ldr1: {type: SensorScale, params: {in_range: [0.0, 500.0], out_range: [0, 1]}, inputs: {x: inputs.LDR1}}
   ldr2: {type: SensorScale, params: {in_range: [0.0, 500.0], out_range: [0, 1]}, inputs: {x: inputs.LDR2}}
 
-  # ---- infra-red: proximity 1 − d/0.8 m, the sensors' full range [D] (0.8 m, nothing seen -> 0)
-  ir1: {type: SensorScale, params: {in_range: [0.8, 0.0], out_range: [0, 1]}, inputs: {x: inputs.IR1}}
-  ir2: {type: SensorScale, params: {in_range: [0.8, 0.0], out_range: [0, 1]}, inputs: {x: inputs.IR2}}
-  ir3: {type: SensorScale, params: {in_range: [0.8, 0.0], out_range: [0, 1]}, inputs: {x: inputs.IR3}}
-  ir4: {type: SensorScale, params: {in_range: [0.8, 0.0], out_range: [0, 1]}, inputs: {x: inputs.IR4}}
-  ir5: {type: SensorScale, params: {in_range: [0.8, 0.0], out_range: [0, 1]}, inputs: {x: inputs.IR5}}
-  ir6: {type: SensorScale, params: {in_range: [0.8, 0.0], out_range: [0, 1]}, inputs: {x: inputs.IR6}}
-  ir7: {type: SensorScale, params: {in_range: [0.8, 0.0], out_range: [0, 1]}, inputs: {x: inputs.IR7}}
+  # ---- infra-red: proximity 1 − d/0.5 m [D]. Over the sensors' full 0.8 m the orienting turned
+  # away from anything within 0.63 m, so the robot dithered in a 1.8 m wide corridor, and the rear
+  # sensor took the ground behind for a predator at the foot of a slope; over 0.5 m the orienting
+  # switches on at 0.39 m and the predator detector at 0.25 m
+  ir1: {type: SensorScale, params: {in_range: [0.5, 0.0], out_range: [0, 1]}, inputs: {x: inputs.IR1}}
+  ir2: {type: SensorScale, params: {in_range: [0.5, 0.0], out_range: [0, 1]}, inputs: {x: inputs.IR2}}
+  ir3: {type: SensorScale, params: {in_range: [0.5, 0.0], out_range: [0, 1]}, inputs: {x: inputs.IR3}}
+  ir4: {type: SensorScale, params: {in_range: [0.5, 0.0], out_range: [0, 1]}, inputs: {x: inputs.IR4}}
+  ir5: {type: SensorScale, params: {in_range: [0.5, 0.0], out_range: [0, 1]}, inputs: {x: inputs.IR5}}
+  ir6: {type: SensorScale, params: {in_range: [0.5, 0.0], out_range: [0, 1]}, inputs: {x: inputs.IR6}}
+  ir7: {type: SensorScale, params: {in_range: [0.5, 0.0], out_range: [0, 1]}, inputs: {x: inputs.IR7}}
 
   # ---- body motion: the controller reads the tilt rate (yaw excluded, so turning on the spot
   # is not taken for rough ground) and the pitch

@@ -1,5 +1,6 @@
 """The simulated robot as a graph block: 19 joint targets in, the 20 sensor channels out (plus
-``pose``, the simulator's ground truth of where the body is, for recordings and plots).
+``pose`` and ``feet``, the simulator's ground truth of where the body and the feet are, for
+recordings and plots).
 
 In a graph file: ``type: AMOSWD06`` (graphs/amos_wd06_closed_loop.yaml closes the loop). The
 block has no direct feedthrough: its outputs at tick t are the readings after the physics of tick
@@ -22,6 +23,8 @@ from .sensors import CHANNELS, SensorParams
 
 POSE = Out("pose", shape=(4,), state="pose", unit="m, m, m, rad",
            doc="ground truth, not a sensor: base x, y, z in the world and heading (yaw)")
+FEET = Out("feet", shape=(6, 3), state="feet", unit="m",
+           doc="ground truth, not a sensor: x, y, z of the feet R1, R2, R3, L1, L2, L3 in the world")
 
 
 @register
@@ -43,9 +46,10 @@ class AMOSWD06(Block):
 
     inputs = (In("targets", shape=(N_JOINTS,), unit="rad",
                  doc="joint targets: " + ", ".join(JOINT_NAMES)),)
-    outputs = tuple(Out(c.name, shape=c.shape, state=c.name, unit=c.unit, doc=c.doc) for c in CHANNELS) + (POSE,)
+    outputs = tuple(Out(c.name, shape=c.shape, state=c.name, unit=c.unit, doc=c.doc) for c in CHANNELS) + (POSE, FEET)
 
-    states = tuple(State(c.name, shape=c.shape) for c in CHANNELS) + (State("pose", shape=(4,)),)
+    states = tuple(State(c.name, shape=c.shape) for c in CHANNELS) + (State("pose", shape=(4,)),
+                                                                      State("feet", shape=(6, 3)))
 
     @property
     def control_dt(self) -> float:
@@ -64,16 +68,18 @@ class AMOSWD06(Block):
         state = {c.name: np.array([r.reading[c.name] for r in self._robots], dtype=float)
                  .reshape(self.batch, *c.shape) for c in CHANNELS}
         state["pose"] = np.array([r.pose() for r in self._robots])
+        state["feet"] = np.array([r.feet() for r in self._robots])
         return state
 
     def update(self, targets):
         if np.ndim(targets) == 1:  # single mode
             robot = self._robots[0]
             r = robot.step(targets)
-            return (*(r[c.name] for c in CHANNELS), robot.pose())
+            return (*(r[c.name] for c in CHANNELS), robot.pose(), robot.feet())
         rs = [robot.step(t) for robot, t in zip(self._robots, targets)]
         return (*(np.array([r[c.name] for r in rs]) for c in CHANNELS),
-                np.array([robot.pose() for robot in self._robots]))
+                np.array([robot.pose() for robot in self._robots]),
+                np.array([robot.feet() for robot in self._robots]))
 
     def close(self) -> None:
         for robot in getattr(self, "_robots", ()):

@@ -386,6 +386,11 @@ class Hexapod:
         pos, orn = pybullet.getBasePositionAndOrientation(self.robot, physicsClientId=self.cid)
         return np.array([*pos, pybullet.getEulerFromQuaternion(orn)[2]])
 
+    def feet(self) -> np.ndarray:
+        """(6, 3): x, y, z (m) of the foot centres R1..L3 in the world: for recordings."""
+        links = pybullet.getLinkStates(self.robot, self.foot_links, physicsClientId=self.cid)
+        return np.array([s[0] for s in links])
+
     def joint_states(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Positions (rad), velocities (rad/s) and applied motor torques (N·m), command order."""
         s = pybullet.getJointStates(self.robot, self.joint_index, physicsClientId=self.cid)

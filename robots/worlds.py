@@ -50,9 +50,25 @@ class Floor(_Model):
     restitution: float = Field(0.0, ge=0, le=1)
 
 
+class Surface(_Model):
+    """What a terrain segment is made of, where it differs from the floor: friction, and a soft
+    contact (loose ground the feet sink into: pybullet's contact stiffness and damping)."""
+
+    friction: float | None = Field(None, ge=0, description="lateral friction (default: the floor's)")
+    stiffness: float | None = Field(None, gt=0, description="contact stiffness, N/m (default: rigid)")
+    damping: float | None = Field(None, ge=0, description="contact damping, N·s/m (with stiffness)")
+
+    @model_validator(mode="after")
+    def _soft_contact(self):
+        if (self.stiffness is None) != (self.damping is None):
+            raise ValueError("give 'stiffness' and 'damping' together (a soft contact needs both)")
+        return self
+
+
 class Flat(_Model):
     kind: Literal["flat"]
     length: float = Field(gt=0, description="m along x")
+    surface: Surface | None = None
 
 
 class Slope(_Model):
@@ -61,6 +77,7 @@ class Slope(_Model):
     kind: Literal["slope"]
     length: float = Field(gt=0, description="m along x (horizontal)")
     angle_deg: float = Field(ge=-40, le=40)
+    surface: Surface | None = None
 
 
 class Rough(_Model):
@@ -68,6 +85,7 @@ class Rough(_Model):
 
     kind: Literal["rough"]
     length: float = Field(gt=0)
+    surface: Surface | None = None
     roughness: float = Field(0.01, ge=0, description="peak bump height, m")
     bump_size: float = Field(0.08, gt=0, description="bump length scale, m")
     holes: int = Field(0, ge=0, description="number of holes")
@@ -79,8 +97,24 @@ class Rough(_Model):
 Segment = Annotated[Union[Flat, Slope, Rough], Field(discriminator="kind")]
 
 
+class Hole(_Model):
+    """A rectangular pit placed by hand (a rough segment's holes are drawn at random): its floor
+    lies ``depth`` below the ground at its centre."""
+
+    position: tuple[float, float] = Field(description="centre x, y, m")
+    size: tuple[float, float] = Field(description="extent along x and y, m")
+    depth: float = Field(gt=0, description="m below the surface")
+
+    @model_validator(mode="after")
+    def _positive(self):
+        if min(self.size) <= 0:
+            raise ValueError(f"size must be positive, got {list(self.size)}")
+        return self
+
+
 class Terrain(_Model):
     segments: list[Segment] = Field(min_length=1)
+    holes: list[Hole] = Field([], description="pits at given places, cut after the segments")
     x0: float = Field(-1.0, description="x where the first segment starts, m")
     start_height: float = Field(0.0, description="height of the first segment, m")
     width: float = Field(2.0, gt=0, description="extent along y, m")
@@ -116,7 +150,8 @@ class Light(_Model):
 class Predator(_Model):
     """A scripted attack: from ``time`` for ``duration`` s the auditory-wind detector (AW) is
     stimulated from ``bearing_deg`` (robot frame at onset: 0 ahead, 90 left, 180 behind). With
-    ``distance`` a predator body also stands there, so the IR sensors can see it."""
+    ``distance`` a predator body also stands there, so the IR sensors can see it; with ``speed``
+    it chases the robot, up to ``reach`` from the base centre, until the attack ends."""
 
     time: float = Field(ge=0, description="onset, s")
     duration: float = Field(2.0, gt=0, description="s")
@@ -124,6 +159,14 @@ class Predator(_Model):
     amplitude: float = Field(1.0, ge=0, le=1, description="AW stimulus strength")
     distance: float | None = Field(None, gt=0, description="m from the base centre")
     size: tuple[float, float, float] = (0.15, 0.3, 0.3)
+    speed: float = Field(0.0, ge=0, description="m/s toward the robot (0: it stays where it appeared)")
+    reach: float = Field(0.25, gt=0, description="m: a chasing predator comes no closer to the base centre")
+
+    @model_validator(mode="after")
+    def _body_to_chase(self):
+        if self.speed > 0 and self.distance is None:
+            raise ValueError("a chasing predator (speed > 0) needs a body: give 'distance'")
+        return self
 
 
 class Start(_Model):
@@ -219,7 +262,28 @@ def heightmap(t: Terrain) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
                 iny = np.abs(ys - hy) <= s.hole_size / 2
                 h[np.ix_(iny, inx)] = z - s.hole_depth
         x += s.length
+    for hole in t.holes:
+        j = int(np.argmin(np.abs(xs - hole.position[0])))
+        i = int(np.argmin(np.abs(ys - hole.position[1])))
+        inx = np.abs(xs - hole.position[0]) <= hole.size[0] / 2 + 1e-9
+        iny = np.abs(ys - hole.position[1]) <= hole.size[1] / 2 + 1e-9
+        h[np.ix_(iny, inx)] = np.minimum(h[np.ix_(iny, inx)], h[i, j] - hole.depth)
     return h, xs, ys
+
+
+def _surface_runs(t: Terrain, xs: np.ndarray) -> list[tuple[int, int, Surface | None]]:
+    """Column ranges [c0, c1] of consecutive segments made of the same surface."""
+    runs: list[tuple[int, int, Surface | None]] = []
+    x = t.x0
+    for s in t.segments:
+        c0 = int(np.searchsorted(xs, x - 1e-9))
+        c1 = min(int(np.searchsorted(xs, x + s.length + 1e-9)) - 1, len(xs) - 1)
+        if runs and runs[-1][2] == s.surface:
+            runs[-1] = (runs[-1][0], c1, s.surface)
+        else:
+            runs.append((c0, c1, s.surface))
+        x += s.length
+    return runs
 
 
 def _bumps(rng: np.random.Generator, s: Rough, cell: float, u: np.ndarray, rows: int) -> np.ndarray:
@@ -246,25 +310,37 @@ class Env:
         self.lights = list(world.lights)
         self.predators = list(world.predators)
         self.terrain_id = None
+        self.terrain_ids: list[int] = []
         self._h = None
         floor_z = 0.0
+        plane = pybullet.createCollisionShape(pybullet.GEOM_PLANE, physicsClientId=cid)
+        surfaces: list[tuple[int, Surface | None]] = []
         if world.terrain is not None:
             h, xs, ys = heightmap(world.terrain)
             self._h, self._xs, self._ys = h, xs, ys
-            self.terrain_id = self._heightfield(h, xs, ys, world.terrain.cell)
+            # one heightfield per run of segments made of the same surface; neighbours share
+            # their boundary column, so the ground stays continuous
+            for c0, c1, surface in _surface_runs(world.terrain, xs):
+                body = self._heightfield(h[:, c0:c1 + 1], xs[c0:c1 + 1], ys, world.terrain.cell)
+                surfaces.append((body, surface))
+            self.terrain_ids = [b for b, _ in surfaces]
+            self.terrain_id = self.terrain_ids[0]
             floor_z = float(h.min()) - 0.01
-        plane = pybullet.createCollisionShape(pybullet.GEOM_PLANE, physicsClientId=cid)
         self.floor_id = pybullet.createMultiBody(0, plane, basePosition=[0, 0, floor_z], physicsClientId=cid)
-        for body in (self.floor_id, self.terrain_id):
-            if body is not None:
-                pybullet.changeDynamics(body, -1, lateralFriction=world.floor.friction,
-                                        restitution=world.floor.restitution, physicsClientId=cid)
+        for body, surface in [(self.floor_id, None), *surfaces]:
+            sf = surface or Surface()
+            pybullet.changeDynamics(body, -1, lateralFriction=world.floor.friction if sf.friction is None
+                                    else sf.friction, restitution=world.floor.restitution, physicsClientId=cid)
+            if sf.stiffness is not None:
+                pybullet.changeDynamics(body, -1, contactStiffness=sf.stiffness, contactDamping=sf.damping,
+                                        physicsClientId=cid)
         self.obstacle_ids = [self._box(o.size, (*o.position, (self.height_at(*o.position) if o.z is None
                                                               else o.z) + o.size[2] / 2), o.yaw_deg)
                              for o in world.obstacles]
         self.predator_ids = [self._box(pr.size, self.PARKED, 0.0) for pr in self.predators]
         self._onset_pose: dict[int, tuple[np.ndarray, float]] = {}
         self._gone: set[int] = set()
+        self._t_last: float | None = None
         for light in self.lights:  # visual only: rays must not stop at the lamp itself
             vis = pybullet.createVisualShape(pybullet.GEOM_SPHERE, radius=0.03, rgbaColor=[1, 1, 0.3, 1],
                                              physicsClientId=cid)
@@ -309,7 +385,9 @@ class Env:
                 if k in self._onset_pose and pr.time <= t < pr.time + pr.duration]
 
     def update(self, robot, t: float) -> None:
-        """Scripted events at the start of a tick at time ``t``: predators appear and leave."""
+        """Scripted events at the start of a tick at time ``t``: predators appear, chase and leave."""
+        dt = 0.0 if self._t_last is None else t - self._t_last
+        self._t_last = t
         for k, pr in enumerate(self.predators):
             if k not in self._onset_pose and t >= pr.time:
                 pos, orn = robot.base_pose()
@@ -327,6 +405,22 @@ class Env:
                 self._gone.add(k)
                 pybullet.resetBasePositionAndOrientation(self.predator_ids[k], self.PARKED, [0, 0, 0, 1],
                                                          physicsClientId=self.cid)
+            elif k in self._onset_pose and k not in self._gone and pr.speed > 0:
+                self._chase(k, pr, robot.base_pose()[0], dt)
+
+    def _chase(self, k: int, pr: Predator, target: np.ndarray, dt: float) -> None:
+        """Move predator ``k`` toward the robot's base by ``speed · dt``, no closer than ``reach``."""
+        body = self.predator_ids[k]
+        pos, _ = pybullet.getBasePositionAndOrientation(body, physicsClientId=self.cid)
+        d = target[:2] - np.asarray(pos[:2])
+        dist = float(np.hypot(*d))
+        if dist < 1e-9:
+            return
+        step = min(pr.speed * dt, max(0.0, dist - pr.reach))
+        x, y = np.asarray(pos[:2]) + d / dist * step
+        z = self.height_at(x, y) + pr.size[2] / 2
+        pybullet.resetBasePositionAndOrientation(body, [x, y, z], pybullet.getQuaternionFromEuler(
+            [0, 0, math.atan2(d[1], d[0])]), physicsClientId=self.cid)
 
 
 def build(cid: int, world: World) -> Env:

@@ -227,6 +227,12 @@ def build_parser() -> argparse.ArgumentParser:
         ep.add_argument("--quiet", "-q", action="store_true", help="no progress bar")
         exp.add_arguments(ep)
         ep.set_defaults(func=cmd_experiment, experiment_obj=exp)
+
+    sp = sub.add_parser("scenario", help="run a Table 1 scenario in the closed loop and print its verdict "
+                                         "as JSON (--list: every scenario)")
+    from cpgflow.experiments import scenarios
+    scenarios.add_arguments(sp)
+    sp.set_defaults(func=scenarios.main)
     return p
 
 

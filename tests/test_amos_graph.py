@@ -174,12 +174,12 @@ def test_selector_picks_the_table_1_period_from_raw_sensors(patterns_run, name):
 
 
 def test_the_predator_escape_outlasts_the_attack():
-    aw = np.zeros(300)
+    aw = np.zeros(600)
     aw[50:104] = 1.0                                              # a 2 s attack
-    p = Graph.load(AMOS).build().run(300, inputs={"AW": aw})["gait.p"][:, 0]
+    p = Graph.load(AMOS).build().run(600, inputs={"AW": aw})["gait.p"][:, 0]
     assert (p[60:104] == 4).all()                                 # tripod escape at once
     back = 104 + np.argmax(p[104:] != 4)
-    assert 2.0 < (back - 104) * 0.037 < 5.0 and p[back] == 5      # seconds later: level floor again
+    assert 6.5 < (back - 104) * 0.037 < 9.5 and p[back] == 5      # 8 s later: level floor again
 
 
 def test_upside_down_holds_the_protective_posture(patterns_run):
@@ -217,9 +217,9 @@ def test_open_loop_run_from_an_input_file_records_the_joint_targets(tmp_path, ca
 
 def test_learning_variant_learns_the_slope_weight_only():
     g = Graph.load(shipped_graphs_dir() / "amos_wd06_learning.yaml")
-    g.set_param("gait.error.I_d", 2.0)
-    ticks = 500
-    rec = g.build().run(ticks, inputs={"IM": np.full(ticks, 0.2), "I": np.full(ticks, 3.0)})
+    g.set_param("gait.error.I_d", 0.1)   # 2 A, in the current sensor's units (20 A full scale)
+    ticks = 600
+    rec = g.build().run(ticks, inputs={"IM": np.full(ticks, 0.2), "I": np.full(ticks, 5.0)})
     w, p = rec["gait.learner.w"][:, 0], rec["gait.p"][:, 0]
     assert w[-1, 0] > 0.3 and w[-1, 1] == 0.0            # ω_IM grows, ω_GR (no gyro signal) not
     assert p[0] == 4 and np.all(np.diff(p) >= 0) and p[-1] > 5   # v walks up the map v -> p

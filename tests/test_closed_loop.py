@@ -81,7 +81,7 @@ def test_sensor_interface_scales_physical_units_to_the_controllers():
     got = {name: float(rec[ref][0, 0]) for name, ref in scaled.items()}
     assert [got[f"FC{k}"] for k in range(1, 7)] == [0.0, 0.5, 1.0, 1.0, 0.0, 1.0]
     assert (got["LDR1"], got["LDR2"]) == (0.5, 1.0)
-    assert [got[f"IR{k}"] for k in (1, 2, 3, 7)] == pytest.approx([0.0, 0.5, 1.0, 0.75])
+    assert [got[f"IR{k}"] for k in (1, 2, 3, 7)] == pytest.approx([0.0, 0.2, 1.0, 0.6])   # 1 − d/0.5 m
     assert got["GR"] == pytest.approx(0.5)        # tilt rate: roll and pitch, not yaw
     assert got["IM"] == pytest.approx(0.1)        # pitch
     assert set(g.outputs) == {c.name for c in CHANNELS}

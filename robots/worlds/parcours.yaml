@@ -1,21 +1,30 @@
 name: parcours
 doc: >
-  The walking parcours of the paper's Fig. 3B, in its order: level floor, upward slope, rough
-  terrain with holes, downward slope, light source (phototaxis, then resting near the lamp),
-  with barriers along the way and an obstacle on the level floor.
+  The walking parcours of the paper's Fig. 3B, in its order, with a predator and a gentle incline
+  added so that one run shows the behaviours of Table 1 in sequence (`cpgflow experiment
+  parcours`): level floor (tetrapod) where a predator attacks from behind after 10 s (tripod
+  escape), a gentle 4 degree incline (neither level
+  nor a slope: the default slow wave), an upward slope (fast wave), rough ground with holes (fast
+  wave; the crests on either side of it strand the stiff-legged robot for seconds: chaos,
+  self-untrapping), a downward slope (transition gait), and a lamp on the level floor beyond
+  (tripod toward the light, then resting in its strong light). Barriers line the corridor, 1.3 m
+  wide: the robot's heading drifts, and it turns away from them (orienting away from obstacles).
 terrain:
   seed: 7
   width: 2.0
   segments:
-    - {kind: flat, length: 2.5}                  # x -1.0 .. 1.5: level floor
-    - {kind: slope, length: 1.5, angle_deg: 10}  # 1.5 .. 3.0: upward slope (+0.26 m)
-    - {kind: rough, length: 2.5, roughness: 0.012, holes: 10, hole_size: 0.08, hole_depth: 0.08}
-    - {kind: slope, length: 1.5, angle_deg: -10} # 5.5 .. 7.0: downward slope
-    - {kind: flat, length: 3.0}                  # 7.0 .. 10.0: level floor with the light
-obstacles:
-  - {position: [0.9, 0.45], size: [0.15, 0.15, 0.2]}
-  - {position: [4.5, 0.95], size: [11.0, 0.05, 0.6], z: -0.05}   # barriers
-  - {position: [4.5, -0.95], size: [11.0, 0.05, 0.6], z: -0.05}
+    - {kind: flat, length: 2.5}                  # x -1.0 .. 1.5: level floor, the robot starts at 0
+    - {kind: slope, length: 0.6, angle_deg: 4}   # 1.5 .. 2.1: gentle incline
+    - {kind: flat, length: 0.1}
+    - {kind: slope, length: 0.8, angle_deg: 10}  # 2.2 .. 3.0: upward slope (+0.18 m in all)
+    - {kind: rough, length: 0.9, roughness: 0.012, holes: 5, hole_size: 0.08, hole_depth: 0.08}
+    - {kind: slope, length: 1.0, angle_deg: -10} # 3.9 .. 4.9: downward slope, back to 0
+    - {kind: flat, length: 2.5}                  # 4.9 .. 7.4: level floor with the lamp
+obstacles:                                     # barriers along the corridor and across its start
+  - {position: [3.2, 0.65], size: [8.4, 0.05, 0.6], z: -0.1}
+  - {position: [3.2, -0.65], size: [8.4, 0.05, 0.6], z: -0.1}
+  - {position: [-0.45, 0.0], size: [0.05, 1.35, 0.6], z: -0.1}
 lights:
-  - {position: [9.5, 0.0, 0.2], strength: normal}
-predators: []
+  - {position: [7.0, 0.0, 0.2], strength: normal}
+predators:
+  - {time: 10.0, duration: 2.0, bearing_deg: 180, distance: 0.3}

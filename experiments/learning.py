@@ -1,0 +1,384 @@
+"""Learning the sensor -> gait map in closed loop (paper Fig. 4; spec §8).
+
+``cpgflow experiment learning --out DIR`` runs both examples of the paper with the learning
+neuron in the controller, each twice, as in Fig. 4B: experiment 1 learns from scratch and saves
+the weights; the robot is placed back at the start; experiment 2 loads the weights and meets the
+same situation again.
+
+- **slope** (``graphs/amos_wd06_learning_closed_loop.yaml``, world ``learn_slope``): the robot
+  walks from level floor onto an energy-hungry slope of loose soil. The error is the current
+  error e = ⟨I_a − I_d⟩_Θ. Before learning, the default current I_d is measured (the tripod on
+  level floor) and the mean current of every gait on the slope (the learning controller with
+  frozen weights that select that gait on the slope), so the result can be checked: learning
+  must stop at the gait whose slope current is closest to I_d.
+- **escape** (``graphs/amos_wd06_learning_escape_closed_loop.yaml``, world ``learn_escape``): a
+  predator attacks from behind and chases the robot; the error is pain, the predator close behind
+  (rear infra-red IR7). The map v -> p starts at the default slow wave, and learning stops at the
+  first gait that outruns the predator.
+
+Experiment 1 ends once learning has converged: the error has been 0 for ``settle`` seconds of
+learning-sensor time with one gait, and then ``after`` seconds more (green). Writes
+``currents.csv`` (I_d and the per-gait slope currents), ``learning.csv`` (one row per example and
+experiment), ``learning.md`` and ``summary.md`` (tables for a results page), the weight files
+``weights_slope.yaml`` and ``weights_escape.yaml``, and the Fig. 4B plots ``learning_slope.png``
+and ``learning_escape.png``.
+"""
+from __future__ import annotations
+
+import argparse
+import multiprocessing
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Sequence
+
+import numpy as np
+
+from cpgflow.runtime import Recording
+
+from . import experiment
+from .closed_loop import GAIT_NAMES, PERIOD, close_robot, closed_loop_graph, run_gait, ticks_for
+
+LEARNER = "controller.gait.learner"
+W, V, E = f"{LEARNER}.w", "controller.gait.v", "controller.gait.e"
+TC_R1 = "controller.reflex.m"   # the motor commands; column 0 is R1's TC joint (Fig. 4B "m")
+#: seconds per chunk of a learning run (convergence is checked between chunks)
+CHUNK_S = 5.0
+
+
+@dataclass(frozen=True)
+class Task:
+    """One learning example: its graph, world, the probes of its sensors and of its cost."""
+
+    name: str
+    title: str
+    graph: str
+    world: str
+    sensor: str            # the learned sensor s (0/1 here), its weight is w[0]
+    other: str             # the uncorrelated sensor (the gyro), weight w[1]
+    cost: str              # what the error averages: the current (A) or the pain
+    cost_label: str
+    max_seconds: float     # experiment 1 stops here if it has not converged
+    settle: float          # converged: e = 0 for this long while the sensor is on, one gait
+    after: float           # experiment 1 goes on this long after convergence
+    reload_seconds: float  # experiment 2
+
+    @property
+    def probes(self) -> list[str]:
+        return [self.sensor, self.other, self.cost]
+
+
+SLOPE = Task("slope", "energy-hungry slope: the current error", "amos_wd06_learning_closed_loop.yaml",
+             "learn_slope", "controller.gait.s_IM.y", "controller.gait.s_GR.y", "robot.I",
+             "motor current I_a (A)", max_seconds=480.0, settle=30.0, after=20.0, reload_seconds=70.0)
+ESCAPE = Task("escape", "predator: the pain error", "amos_wd06_learning_escape_closed_loop.yaml",
+              "learn_escape", "controller.pre.predator.y", "controller.gait.s_GR.y", "controller.gait.pain.y",
+              "pain (predator close behind)", max_seconds=360.0, settle=20.0, after=20.0, reload_seconds=45.0)
+TASKS = {t.name: t for t in (SLOPE, ESCAPE)}
+
+
+def learning_graph(task: Task, seed: int = 0, sets: Sequence[tuple[str, Any]] = ()):
+    return closed_loop_graph(world=task.world, seed=seed, sets=sets, path=task.graph)
+
+
+def learner_map(task: Task) -> tuple[list[float], list[int]]:
+    node = learning_graph(task).find_block(LEARNER)
+    p = node.block_class().Params(**node.params)
+    return list(p.thresholds), list(p.periods)
+
+
+def band_centre(task: Task, period: int) -> float:
+    """A learning-neuron activity v that selects ``period`` through the task's fixed map."""
+    thresholds, periods = learner_map(task)
+    k = periods.index(period)
+    edges = [thresholds[0] - 0.2, *thresholds, thresholds[-1] + 0.2]
+    return (edges[k] + edges[k + 1]) / 2
+
+
+def current_scale(task: Task = SLOPE) -> float:
+    """A per fraction of the current sensor's full scale (the error's unit)."""
+    node = learning_graph(task).find_block("controller.gait.current")
+    lo, hi = node.params["in_range"]
+    return float(hi - lo)
+
+
+# ----- measurements -----------------------------------------------------------------------------
+def default_current(seconds: float = 30.0, warmup: float = 8.0, seed: int = 0) -> float:
+    """I_d: the mean current of the tripod on level floor (the gaits experiment's run)."""
+    row, _ = run_gait(4, seconds, warmup, world="flat", seed=seed)
+    return row["mean_current_A"]
+
+
+def slope_current(job: tuple[int, float, int]) -> dict[str, Any]:
+    """The mean current of one gait on the slope: the learning controller with frozen weights
+    (v = the gait's band on the slope, 0 and the tripod on level floor) walks onto the slope;
+    measured from 5 s after the gait is first selected to the end."""
+    period, seconds, seed = job
+    g = learning_graph(SLOPE, seed, sets=[(f"{LEARNER}.w0", [band_centre(SLOPE, period), 0.0]),
+                                          (f"{LEARNER}.learn", False)])
+    sim = g.build(seed=seed, probes=[SLOPE.sensor])
+    try:
+        rec = sim.run(ticks_for(g.dt, seconds))
+    finally:
+        close_robot(sim)
+    p, on = rec[PERIOD][:, 0], rec[SLOPE.sensor][:, 0] > 0.5
+    k = np.flatnonzero(on)
+    sel = np.zeros(rec.ticks, bool)
+    if len(k):
+        sel[k[0] + ticks_for(g.dt, 5.0):] = True
+    sel &= (p == period) & on
+    return {"period": period, "gait": GAIT_NAMES.get(period, ""),
+            "mean_current_A": float(rec["robot.I"][sel, 0].mean()) if sel.any() else float("nan"),
+            "seconds_on_slope": float(sel.sum() * rec.dt),
+            "pitch_deg": float(np.degrees(np.median(rec["robot.IM"][sel, 0, 0]))) if sel.any() else float("nan")}
+
+
+def average_runs(runs: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
+    """One row per gait: the means over its runs, weighted by the seconds measured."""
+    rows = []
+    for period in dict.fromkeys(r["period"] for r in runs):
+        rs = [r for r in runs if r["period"] == period and r["seconds_on_slope"] > 0]
+        sec = np.array([r["seconds_on_slope"] for r in rs])
+        mean = lambda k: float(np.average([r[k] for r in rs], weights=sec)) if rs else float("nan")
+        rows.append({"period": period, "gait": GAIT_NAMES.get(period, ""), "mean_current_A": mean("mean_current_A"),
+                     "per_run_A": [r["mean_current_A"] for r in rs], "seconds_on_slope": float(sec.sum()),
+                     "pitch_deg": mean("pitch_deg")})
+    return rows
+
+
+# ----- learning runs ----------------------------------------------------------------------------
+def converged_at(rec: Recording, task: Task) -> float | None:
+    """The start of the first stretch of ``settle`` s of learning-sensor time with e = 0 and one
+    gait throughout (ticks with the sensor off are skipped), or None."""
+    on = np.flatnonzero(rec[task.sensor][:, 0] > 0.5)
+    if not len(on):
+        return None
+    zero = rec[E][on, 0] == 0.0
+    p = rec[PERIOD][on, 0]
+    need = ticks_for(rec.dt, task.settle)
+    run = 0
+    for j in range(len(on)):
+        run = run + 1 if zero[j] and (run == 0 or p[j] == p[j - 1]) else (1 if zero[j] else 0)
+        if run >= need:
+            return float(rec.t[on[j - need + 1]] * rec.dt)
+    return None
+
+
+def run_experiment(task: Task, seconds: float, stop_when_converged: bool, sets: Sequence[tuple[str, Any]],
+                   seed: int = 0) -> tuple[Recording, float | None, Any]:
+    """Experiment 1 (``stop_when_converged``: up to ``seconds``, ending ``after`` s past
+    convergence) or 2 (``seconds`` exactly); returns the recording, the convergence time and the
+    simulator (its robot closed, its states kept)."""
+    g = learning_graph(task, seed, sets)
+    sim = g.build(seed=seed, probes=task.probes)
+    parts, t_c = [], None
+    try:
+        chunk, total = ticks_for(g.dt, CHUNK_S), ticks_for(g.dt, seconds)
+        while sim.t < total:
+            parts.append(sim.run(min(chunk, total - sim.t)))
+            if stop_when_converged:
+                t_c = converged_at(Recording.concat(parts), task)
+                if t_c is not None and sim.t * g.dt >= t_c + task.settle + task.after:
+                    break
+        rec = Recording.concat(parts)
+        if not stop_when_converged:
+            t_c = converged_at(rec, task)
+        return rec, t_c, sim
+    finally:
+        close_robot(sim)
+
+
+def learn_and_reload(job: tuple[Task, Path, tuple, int]) -> dict[str, Any]:
+    """Experiment 1, the weights saved (atomically), experiment 2 from the saved weights."""
+    from cpgflow.blocks.learning import save_weights
+
+    task, folder, sets, seed = job
+    rec1, t_c, sim1 = run_experiment(task, task.max_seconds, True, sets, seed)
+    path = save_weights(folder / f"weights_{task.name}.yaml", sim1, LEARNER)
+    rec2, _, sim2 = run_experiment(task, task.reload_seconds, False,
+                                   [*sets, (f"{LEARNER}.weights_file", str(path))], seed + 1)
+    return {"task": task.name, "rec1": rec1, "rec2": rec2, "t_converged": t_c,
+            "w1": sim1.state[LEARNER]["w"][0].copy(), "w2": sim2.state[LEARNER]["w"][0].copy(),
+            "weights_file": path.name}
+
+
+def outcome(task: Task, rec1: Recording, rec2: Recording, t_c: float | None, w1, w2) -> dict[str, Any]:
+    """What the two experiments show: the gait learned, when, the weights, and whether the
+    reload selected the learned gait at once, without learning."""
+    thresholds, periods = learner_map(task)
+    learned = int(periods[int(np.searchsorted(thresholds, w1[0], side="right"))])
+    on2 = rec2[task.sensor][:, 0] > 0.5
+    # the learner reads the sensor a tick late, and p follows v a tick later: every sensor-on tick
+    # whose two predecessors were on too
+    steady = on2 & np.r_[False, on2[:-1]] & np.r_[False, False, on2[:-2]]
+    k = np.flatnonzero(steady)
+    p2 = rec2[PERIOD][:, 0]
+    at_once = bool(len(k) and np.all(p2[k] == learned))
+    first = float(rec2.t[np.argmax(on2)] * rec2.dt) if on2.any() else None
+    w_loaded = rec2[W][0, 0]
+    return {"task": task.name, "learned_period": learned, "learned_gait": GAIT_NAMES.get(learned, ""),
+            "converged_s": t_c, "w_sensor": float(w1[0]), "w_gyro": float(w1[1]),
+            "reload_sensor_on_s": first, "reload_selects_at_once": at_once,
+            "reload_periods_while_on": sorted({int(x) for x in p2[k]}),
+            "reload_weight_change": float(np.abs(w2 - w_loaded).max()),
+            "reload_error_max": float(np.abs(rec2[E][on2, 0]).max()) if on2.any() else 0.0}
+
+
+# ----- the figure (Fig. 4B) ---------------------------------------------------------------------
+def plot_fig4b(task: Task, rec1: Recording, rec2: Recording, t_c: float | None, I_d: float | None,
+               path: Path) -> None:
+    from .closed_loop import _pyplot
+
+    plt = _pyplot()
+    gap = 8.0   # s of grey between the experiments: the robot placed back at the start
+    t1, t2 = rec1.time, rec2.time + rec1.time[-1] + gap
+    thresholds, periods = learner_map(task)
+    rows = [("m", "TC R1"), ("s", "sensors"), ("w", "weights ω"), ("v", "v"), ("p", "period p"),
+            ("e", "error e"), ("c", task.cost_label)]
+    fig, axes = plt.subplots(len(rows), 1, figsize=(12, 10), sharex=True,
+                             gridspec_kw={"height_ratios": [1, 1, 1.3, 1.3, 1.2, 1, 1.3]})
+    for t, rec, learning in ((t1, rec1, True), (t2, rec2, False)):
+        on = rec[task.sensor][:, 0] > 0.5
+        for ax in axes:   # yellow: no stimulus; red: stimulus while learning; green: after learning
+            after = (t >= (t_c if t_c is not None else np.inf)) if learning else np.ones_like(on)
+            for mask, colour in ((~on, "#fff4c2"), (on & ~after, "#f6c9c4"), (on & after, "#cdeccd")):
+                ax.fill_between(t, 0, 1, where=mask, transform=ax.get_xaxis_transform(), color=colour,
+                                lw=0, step="post")
+        ax_m, ax_s, ax_w, ax_v, ax_p, ax_e, ax_c = axes
+        ax_m.plot(t, rec[TC_R1][:, 0, 0], color="0.3", lw=0.5)
+        ax_s.plot(t, rec[task.sensor][:, 0], color="tab:red", lw=0.8, label="s (learned sensor)" if learning else None)
+        ax_s.plot(t, rec[task.other][:, 0], color="tab:blue", lw=0.6, label="s_g (gyro)" if learning else None)
+        ax_w.plot(t, rec[W][:, 0, 0], color="tab:red", lw=1.0, label="ω_s" if learning else None)
+        ax_w.plot(t, rec[W][:, 0, 1], color="tab:blue", lw=1.0, label="ω_g" if learning else None)
+        ax_v.plot(t, rec[V][:, 0], color="black", lw=0.8)
+        ax_p.step(t, rec[PERIOD][:, 0], where="post", color="black", lw=0.8)
+        ax_e.plot(t, rec[E][:, 0], color="tab:purple", lw=0.8)
+        ax_c.plot(t, rec[task.cost][:, 0], color="0.5", lw=0.3)
+        win = max(1, ticks_for(rec.dt, 5.0))
+        smooth = np.convolve(rec[task.cost][:, 0], np.ones(win) / win, mode="same")
+        ax_c.plot(t, smooth, color="black", lw=0.8, label="5 s mean" if learning else None)
+    ax_m, ax_s, ax_w, ax_v, ax_p, ax_e, ax_c = axes
+    for ax in axes:
+        ax.axvspan(t1[-1], t2[0], color="0.85", lw=0)
+        ax.tick_params(labelsize=7)
+    for th in thresholds:
+        ax_v.axhline(th, color="0.5", lw=0.5, ls="--")
+    ax_p.set_yticks(sorted(set(periods)))
+    if I_d is not None:
+        ax_c.axhline(I_d, color="tab:red", lw=0.8, ls="--", label=f"I_d = {I_d:.2f} A")
+    for ax, (_, name) in zip(axes, rows):
+        ax.set_ylabel(name, fontsize=8)
+    for ax in (ax_s, ax_w, ax_c):
+        ax.legend(fontsize=7, loc="upper left", ncol=3)
+    ax_c.set_xlabel("t (s): experiment 1 (learning), grey: placed back, experiment 2 (stored weights)")
+    fig.suptitle(f"Fig. 4B, {task.title}. Yellow: stimulus off; red: stimulus, learning; green: after "
+                 "learning", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+# ----- the experiment ---------------------------------------------------------------------------
+def _args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--examples", type=lambda s: s.split(","), default=["slope", "escape"],
+                   help="slope, escape or both (default)")
+    p.add_argument("--measure-seconds", type=float, default=150.0,
+                   help="simulated seconds of each gait's slope-current run (default 150)")
+    p.add_argument("--measure-seeds", type=int, default=2,
+                   help="runs per gait for its slope current, seeds 0..N-1, averaged (default 2)")
+    p.add_argument("--workers", type=int, default=2, help="processes, one pybullet world each (default 2)")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--set", action="append", default=[], metavar="BLOCK.PARAM=VALUE",
+                   help="override a learning closed-loop graph parameter (repeatable)")
+
+
+def _pool(workers: int):
+    return multiprocessing.get_context("spawn").Pool(max(1, workers))
+
+
+@experiment("learning", "the learning neuron on an energy-hungry slope and against a predator (Fig. 4)", _args,
+            results=True)
+def learning(args: argparse.Namespace) -> int:
+    from cpgflow.runtime.cli import _parse_set
+
+    from .fig2 import write_csv
+
+    start = time.perf_counter()
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    sets = _parse_set(args.set)
+    unknown = set(args.examples) - set(TASKS)
+    if unknown:
+        raise SystemExit(f"learning: unknown example(s) {sorted(unknown)}; choose from {sorted(TASKS)}")
+    I_d = None
+    slope_rows: list[dict[str, Any]] = []
+    jobs_sets = {n: tuple(sets) for n in args.examples}
+    if "slope" in args.examples:
+        I_d = default_current(seed=args.seed)
+        jobs_sets["slope"] = (*sets, ("controller.gait.error.I_d", I_d / current_scale()))
+    with _pool(args.workers) as pool:
+        learn = [pool.apply_async(learn_and_reload, ((TASKS[n], out, jobs_sets[n], args.seed),))
+                 for n in args.examples]
+        if "slope" in args.examples:
+            runs = pool.map(slope_current, [(p, args.measure_seconds, s) for p in learner_map(SLOPE)[1]
+                                            for s in range(args.measure_seeds)])
+            slope_rows = average_runs(runs)
+        results = [r.get() for r in learn]
+
+    lines, rows = [], []
+    if slope_rows:
+        write_csv(out / "currents.csv", ["condition", "period", "gait", "mean_current_A", "excess_A",
+                                         "per_run_A", "seconds_measured", "pitch_deg"],
+                  [["level floor (I_d)", 4, GAIT_NAMES[4], I_d, 0.0, "", 30.0, 0.0]]
+                  + [["slope", r["period"], r["gait"], r["mean_current_A"], r["mean_current_A"] - I_d,
+                      " ".join(f"{x:.3f}" for x in r["per_run_A"]), r["seconds_on_slope"], r["pitch_deg"]]
+                     for r in slope_rows])
+        closest = min(slope_rows, key=lambda r: abs(r["mean_current_A"] - I_d))
+        lines += ["### The energy-hungry slope: mean current of every gait", "",
+                  f"Default current I_d (the tripod on level floor, measured): **{I_d:.2f} A**; the error's "
+                  f"dead zone Θ = 0.01 of the current sensor's {current_scale():.0f} A full scale = "
+                  f"{0.01 * current_scale():.2f} A.", "",
+                  "| gait on the slope | mean current (A) | minus I_d (A) | runs (A) | measured over (s) |",
+                  "|---|---|---|---|---|"]
+        lines += [f"| p = {r['period']} ({r['gait']}) | {r['mean_current_A']:.2f} | {r['mean_current_A'] - I_d:+.2f} | "
+                  f"{', '.join(f'{x:.2f}' for x in r['per_run_A'])} | {r['seconds_on_slope']:.0f} |" for r in slope_rows]
+        lines += ["", f"Closest to I_d: p = {closest['period']} ({closest['gait']}).", ""]
+    lines += ["### Learning and reloading", "",
+              "| example | gait learned | converged after (s) | ω_s | ω_g (gyro) | reload: gait while the stimulus is on | "
+              "reload: weight change | weights |", "|---|---|---|---|---|---|---|---|"]
+    summary = {}
+    for res in results:
+        task = TASKS[res["task"]]
+        o = outcome(task, res["rec1"], res["rec2"], res["t_converged"], res["w1"], res["w2"])
+        if task is SLOPE:
+            o["closest_period"] = closest["period"]
+        summary[task.name] = o
+        rows.append(o)
+        plot_fig4b(task, res["rec1"], res["rec2"], res["t_converged"], I_d if task is SLOPE else None,
+                   out / f"learning_{task.name}.png")
+        conv = "—" if o["converged_s"] is None else f"{o['converged_s']:.0f}"
+        lines.append(f"| {task.name} | p = {o['learned_period']} ({o['learned_gait']}) | {conv} | {o['w_sensor']:.3f} | "
+                     f"{o['w_gyro']:.4f} | {', '.join(f'p = {q}' for q in o['reload_periods_while_on'])}"
+                     f"{' (at once)' if o['reload_selects_at_once'] else ''} | {o['reload_weight_change']:.4f} | "
+                     f"`{res['weights_file']}` |")
+    keys = ["task", "learned_period", "learned_gait", "converged_s", "w_sensor", "w_gyro", "reload_sensor_on_s",
+            "reload_selects_at_once", "reload_weight_change", "reload_error_max"]
+    write_csv(out / "learning.csv", keys, [["" if r[k] is None else r[k] for k in keys] for r in rows])
+    md = "\n".join(lines) + "\n"
+    (out / "learning.md").write_text(md)
+    figs = [f"learning_{n}.png" for n in summary]
+    (out / "summary.md").write_text(
+        "## Learning the gait (paper Fig. 4)\n\n"
+        "The learning neuron in the closed loop: experiment 1 learns from scratch and stores the weights, "
+        "experiment 2 loads them.\n\n" + md + "\n"
+        + "".join(f"![{n}]({n})\n\n" for n in figs)
+        + f"Figures: {', '.join(f'`{n}`' for n in figs)}. Data: `learning.csv`"
+        + (", `currents.csv`" if slope_rows else "") + ".\n")
+    if not args.quiet:
+        print(md)
+        print(f"learning: wrote {out / 'learning.md'} in {time.perf_counter() - start:.1f} s")
+    slope = summary.get("slope")
+    if slope and slope["learned_period"] != slope["closest_period"]:
+        print(f"learning: WARNING learned p = {slope['learned_period']}, but p = {slope['closest_period']} "
+              "is the closest to I_d on the slope")
+    return 0

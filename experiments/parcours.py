@@ -1,0 +1,117 @@
+"""The walking parcours of the paper's Fig. 3B, C: one continuous run through every kind of ground.
+
+``cpgflow experiment parcours --out DIR`` runs the closed loop in ``robots/worlds/parcours.yaml``
+(between barriers: level floor with a predator attack, a gentle incline, an upward slope, rough
+ground with holes, a downward slope, a lamp) and reads the behaviour shown at each tick from the recording
+(:func:`~cpgflow.experiments.scenarios.behaviours`: the chosen period and the detector flags behind
+it, the orienting unit, the reflex). It writes the main job's run folder (``recording.npz``,
+``summary.json``, ``trajectory.png``, ``period.png``, ``footfall.png``) plus
+
+- ``parcours.png``: the path over the world coloured by behaviour (Fig. 3B), the period over
+  time, and the CTr motor signals of the six legs (Fig. 3C);
+- ``behaviours.csv``: the episodes, one row each (behaviour, start, end, x at the start);
+- ``parcours.json``: the behaviours shown, in order of first appearance, and how many.
+
+A behaviour counts as shown once it lasts ``MIN_EPISODE_S`` without a break.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from pathlib import Path
+from typing import Any
+
+from cpgflow.runtime import Recording
+
+from . import experiment
+from .closed_loop import LEGS, _pyplot, close_robot, closed_loop_graph, ticks_for, world_of, write_run
+from .scenarios import EXTRA_PROBES, REFLEX, behaviour_trajectory_axes, behaviours, episodes, period_flags_axes
+
+WORLD = "parcours"
+#: 540 s: the robot rests at the lamp from 465-475 s on (seeds 0 and 1)
+SECONDS = 540.0
+#: an episode this long shows its behaviour (shorter ones are transitions between two)
+MIN_EPISODE_S = 3.0
+
+
+def run_parcours(seed: int = 0, seconds: float = SECONDS, world: str = WORLD, progress: bool = False):
+    g = closed_loop_graph(world=world, seed=seed)
+    sim = g.build(seed=seed, probes=list(dict.fromkeys([*g.probes, *EXTRA_PROBES])))
+    start = time.perf_counter()
+    try:
+        rec = sim.run(ticks_for(g.dt, seconds), progress="parcours" if progress else False)
+    finally:
+        close_robot(sim)
+    return rec, world_of(g), time.perf_counter() - start
+
+
+def shown(rec: Recording, min_s: float = MIN_EPISODE_S) -> list[tuple[str, float, float]]:
+    """The episodes of at least ``min_s`` (behaviour, start s, end s), in time order."""
+    return [e for e in episodes(behaviours(rec), rec.dt, min_s) if e[0] != "other"]
+
+
+def distinct(eps: list[tuple[str, float, float]]) -> list[str]:
+    """The behaviours among ``eps``, in order of first appearance."""
+    return list(dict.fromkeys(b for b, _, _ in eps))
+
+
+def plot_parcours(rec: Recording, world, path: Path) -> None:
+    from cpgflow.blocks.motor import CTR
+
+    plt = _pyplot()
+    labels = behaviours(rec)
+    fig = plt.figure(figsize=(13, 8.5))
+    gs = fig.add_gridspec(3, 1, height_ratios=[2.3, 2.2, 1.1])
+    ax_top = fig.add_subplot(gs[0])
+    ax_p = fig.add_subplot(gs[1])
+    ax_c = fig.add_subplot(gs[2], sharex=ax_p)
+    behaviour_trajectory_axes(ax_top, rec, world, labels)
+    ax_top.set_title("B: the parcours from above, the path coloured by the behaviour shown", fontsize=9, loc="left")
+    period_flags_axes(ax_p, rec, labels)
+    ax_p.set_title("the period chosen, the detector flags behind it, the behaviour (colour band)", fontsize=9, loc="left")
+    ctr = rec[REFLEX][:, 0][:, CTR]          # the CTr commands, −1 = leg down (stance)
+    t = rec.time
+    ax_c.imshow((ctr.T < -0.99).astype(float), aspect="auto", cmap="Greys", vmin=0, vmax=1,
+                interpolation="nearest", extent=(t[0], t[-1] + rec.dt, 5.5, -0.5))
+    ax_c.set_yticks(range(6), LEGS, fontsize=7)
+    ax_c.set_xlabel("t (s)", fontsize=8)
+    ax_c.set_title("C: CTr motor signals (black: leg down, stance)", fontsize=9, loc="left")
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def _args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--seconds", type=float, default=SECONDS, help=f"simulated seconds (default {SECONDS:g})")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--world", default=WORLD, help="a shipped world or a world YAML file (default parcours)")
+
+
+def write_parcours(out: Path, rec: Recording, world, seed: int) -> dict[str, Any]:
+    """The parcours' behaviours (``behaviours.csv``, ``parcours.json``) and figure (``parcours.png``)."""
+    out.mkdir(parents=True, exist_ok=True)
+    eps = shown(rec)
+    x = rec["robot.pose"][:, 0, 0]
+    from .fig2 import write_csv
+    write_csv(out / "behaviours.csv", ["behaviour", "start_s", "end_s", "x_m"],
+              [[b, round(t0, 2), round(t1, 2), round(float(x[int(t0 / rec.dt)]), 3)] for b, t0, t1 in eps])
+    kinds = distinct(eps)
+    result = {"world": world.name, "seed": seed, "simulated_s": rec.ticks * rec.dt,
+              "min_episode_s": MIN_EPISODE_S, "behaviours_shown": len(kinds), "behaviours": kinds,
+              "episodes": [{"behaviour": b, "start_s": round(t0, 2), "end_s": round(t1, 2)} for b, t0, t1 in eps]}
+    (out / "parcours.json").write_text(json.dumps(result, indent=2) + "\n")
+    plot_parcours(rec, world, out / "parcours.png")
+    return result
+
+
+@experiment("parcours", "the walking parcours, its behaviours in sequence (Fig. 3B, C)", _args)
+def parcours(args: argparse.Namespace) -> int:
+    rec, world, wall = run_parcours(args.seed, args.seconds, args.world, progress=not args.quiet)
+    out = Path(args.out)
+    write_run(out, rec, world, args, "completed", wall)   # the main job's run folder
+    result = write_parcours(out, rec, world, args.seed)
+    if not args.quiet:
+        print(f"parcours: {result['behaviours_shown']} behaviours shown: " + " -> ".join(result["behaviours"]))
+    return 0

@@ -1,0 +1,59 @@
+"""Table 1 of the paper in the closed loop: every scenario (experiments/scenarios.py) passes its
+judge with the default seed and a second one, and the parcours shows at least eight behaviours in
+one run. Each scenario runs 32-150 s of simulated time (2-10 s of wall time); the parcours 540 s."""
+import json
+
+import numpy as np
+import pytest
+
+from cpgflow.experiments.parcours import SECONDS, distinct, run_parcours, shown
+from cpgflow.experiments.scenarios import SCENARIOS, episodes
+from cpgflow.runtime.cli import main
+
+SEEDS = (0, 1)
+
+
+@pytest.mark.parametrize("seed", SEEDS)
+@pytest.mark.parametrize("name", list(SCENARIOS))
+def test_scenario_passes_its_judge(name, seed, tmp_path, capsys):
+    code = main(["scenario", name, "--seed", str(seed), "--out", str(tmp_path), "-q"])
+    printed = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
+    stem = name if seed == 0 else f"{name}_seed{seed}"
+    verdict = json.loads((tmp_path / f"{stem}.json").read_text())
+    failed = [c for c in verdict["checks"] if not c["passed"]]
+    assert code == 0 and verdict["passed"] and printed["passed"], failed
+    assert printed["scenario"] == name and printed["measured"] == verdict["measured"]
+    assert (tmp_path / f"{stem}.png").stat().st_size > 0
+
+
+def test_scenario_list_names_every_table_1_row(capsys):
+    assert main(["scenario", "--list"]) == 0
+    out = capsys.readouterr().out
+    rows = {"Level floor", "Upward slope", "Rough terrain", "Losing ground contact", "Downward slope",
+            "Light stimuli", "Strong light stimuli", "Obstacles", "Turned upside-down",
+            "Attack of a predator", "Default"}
+    assert all(row in out for row in rows)
+    assert all(name in out for name in SCENARIOS)
+
+
+def test_unknown_scenario_is_an_error_that_lists_them(capsys):
+    assert main(["scenario", "levelfloor"]) == 2
+    assert "level_floor" in capsys.readouterr().err
+
+
+def test_episodes_split_a_behaviour_sequence_and_drop_short_ones():
+    labels = np.array(["a"] * 10 + ["b"] * 2 + ["a"] * 5, dtype=object)
+    assert episodes(labels, 0.5) == [("a", 0.0, 5.0), ("b", 5.0, 6.0), ("a", 6.0, 8.5)]
+    assert episodes(labels, 0.5, min_s=2.0) == [("a", 0.0, 5.0), ("a", 6.0, 8.5)]
+
+
+def test_parcours_shows_at_least_eight_behaviours_in_one_run():
+    rec, world, _ = run_parcours(seed=0, seconds=SECONDS)
+    eps = shown(rec)
+    kinds = distinct(eps)
+    assert len(kinds) >= 8, eps
+    # in the parcours' order: level floor first, the incline before the slope, the lamp last
+    first = {k: next(t0 for b, t0, _ in eps if b == k) for k in kinds}
+    assert kinds[0] == "tetrapod (level floor)"
+    assert first["slow wave (default)"] < first["fast wave (upward slope)"] < first["transition gait (downward slope)"]
+    assert first["transition gait (downward slope)"] < first["tripod toward the light"] < first["resting (strong light)"]
