@@ -168,7 +168,11 @@ def test_upside_down_detector():
     assert abs(r["IM"][1]) > math.radians(150)
 
 
-@pytest.mark.parametrize("name", sorted(f.stem for f in WORLDS_DIR.glob("*.yaml")))
+#: worlds that start the robot stranded on purpose (Table 1 "losing ground contact")
+STRANDED = {"scenario_trap"}
+
+
+@pytest.mark.parametrize("name", sorted(f.stem for f in WORLDS_DIR.glob("*.yaml") if f.stem not in STRANDED))
 def test_shipped_worlds_load_and_the_robot_stands(name):
     with Hexapod(name) as robot:
         r = stand(robot, 0.5)[-1]
@@ -176,6 +180,16 @@ def test_shipped_worlds_load_and_the_robot_stands(name):
         ground = robot.env.height_at(pos[0], pos[1])
     assert 0.8 * PARAMS.stand_height() < pos[2] - ground < 1.05 * PARAMS.stand_height()
     assert sum(r[f"FC{k}"] for k in range(1, 7)) == pytest.approx(WEIGHT, rel=0.1)
+
+
+@pytest.mark.parametrize("name", sorted(STRANDED))
+def test_a_stranded_start_rests_the_body_high_with_feet_off_the_ground(name):
+    with Hexapod(name) as robot:
+        r = stand(robot, 0.5)[-1]
+        pos, _ = robot.base_pose()
+        ground = robot.env.height_at(pos[0], pos[1])
+    assert pos[2] - ground > 1.05 * PARAMS.stand_height()          # held up by what is under the body
+    assert min(r[f"FC{k}"] for k in range(1, 7)) < 0.1 * WEIGHT / 6  # and at least one foot unloaded
 
 
 def test_terrain_heightfield_matches_its_height_map():
@@ -187,13 +201,18 @@ def test_terrain_heightfield_matches_its_height_map():
     z = np.array([h[3][2] for h in hits])
     want = np.array([env.height_at(x, 0.1) for x in xs])
     assert np.abs(z - want).max() < 0.005
-    assert want.max() == pytest.approx(1.5 * math.tan(math.radians(10)), abs=0.03)  # the plateau
+    climb = sum(s.length * math.tan(math.radians(s.angle_deg))       # the plateau: both inclines
+                for s in env.world.terrain.segments[:4] if s.kind == "slope")
+    assert climb > 0.15 and want.max() == pytest.approx(climb, abs=0.03)
 
 
 def test_parcours_follows_fig3b_order():
-    kinds = [(s.kind, getattr(s, "angle_deg", 0)) for s in load_world("parcours").terrain.segments]
-    assert [k for k, _ in kinds] == ["flat", "slope", "rough", "slope", "flat"]
-    assert kinds[1][1] > 0 > kinds[3][1]
+    """Level floor, an upward slope, rough ground, a downward slope, level floor (gentle inclines
+    below the slope detectors' thresholds may lie between them)."""
+    segs = load_world("parcours").terrain.segments
+    steep = [("up" if s.angle_deg > 0 else "down") if s.kind == "slope" else s.kind
+             for s in segs if s.kind != "slope" or abs(s.angle_deg) >= 8]
+    assert [k for i, k in enumerate(steep) if i == 0 or k != steep[i - 1]] == ["flat", "up", "rough", "down", "flat"]
 
 
 @pytest.mark.parametrize("text, where, message", [
