@@ -30,36 +30,67 @@ def test_the_learning_closed_loops_keep_the_base_controllers_parameters_and_wiri
 
 
 @pytest.fixture(scope="module")
-def slope(tmp_path_factory):
+def currents():
+    """I_d (the tripod on level floor, measured as the experiment does) and every gait's mean
+    current on the slope (shorter runs than the experiment's: ~50 s on the slope per gait)."""
+    I_d = L.default_current()
+    rows = {p: L.slope_current((p, 90.0, 0)) for p in L.learner_map(L.SLOPE)[1]}
+    return I_d, {p: r["mean_current_A"] for p, r in rows.items()}
+
+
+def test_the_slope_is_energy_hungry_and_one_gait_climbs_it_at_the_default_current(currents):
+    """What makes learning stop at one gait: every gait before it in the map v -> p costs more
+    than I_d + Θ on the slope, and it costs less than I_d + Θ."""
+    I_d, I = currents
+    theta = 0.01 * L.current_scale()
+    assert 3.0 < I_d < 4.5, I_d
+    best = min(I, key=lambda p: abs(I[p] - I_d))
+    assert abs(I[best] - I_d) < theta, (I_d, I)
+    order = L.learner_map(L.SLOPE)[1]
+    assert all(I[p] > I_d + theta for p in order[: order.index(best)]), (I_d, I)
+    assert I[4] > I_d + 1.5 * theta                    # the tripod: the slope is energy-hungry
+
+
+@pytest.fixture(scope="module")
+def slope(tmp_path_factory, currents):
     """Experiment 1 from ω_IM = 0.45 (p = 6), then experiment 2 from the saved weights."""
+    I_d, _ = currents
     task = dataclasses.replace(L.SLOPE, max_seconds=260.0, settle=20.0, after=0.0, reload_seconds=65.0)
-    sets = (("controller.gait.error.I_d", 3.55 / L.current_scale()),
+    sets = (("controller.gait.error.I_d", I_d / L.current_scale()),
             (f"{L.LEARNER}.w0", [0.45, 0.0]))
     res = L.learn_and_reload((task, tmp_path_factory.mktemp("slope"), sets, 0))
     return task, res
 
 
-def test_on_the_slope_only_the_slope_weight_grows_until_the_error_is_zero(slope):
+def test_on_the_slope_only_the_slope_weight_grows_until_the_error_is_zero(slope, currents):
     task, res = slope
+    I_d, I = currents
+    best = min(I, key=lambda p: abs(I[p] - I_d))        # the gait closest to I_d, measured above
     rec, w = res["rec1"], res["rec1"][L.W][:, 0]
     assert res["t_converged"] is not None, "learning did not converge"
     assert w[-1, 0] > 0.6 > 0.45 and np.all(np.diff(w[:, 0]) >= -1e-3)   # the slope weight grew ...
     assert abs(w[-1, 1]) < 0.02 * w[-1, 0]                               # ... the gyro's did not
     on = rec[task.sensor][:, 0] > 0.5
     p = rec[L.PERIOD][:, 0]
-    assert set(p[on]) >= {6, 8}                          # stepping through the map ...
+    assert set(p[on]) >= {6, best}                       # stepping through the map ...
     done = rec.time >= res["t_converged"]
-    assert np.all(p[done & on] == 8)                    # ... to the fast wave, the cheapest on the slope
+    assert np.all(p[done & on] == best)                 # ... to the gait closest to I_d
     assert np.all(rec[L.E][done & on, 0] == 0.0)
 
 
-def test_the_stored_slope_weights_select_the_learned_gait_at_once(slope):
+def test_the_stored_slope_weights_select_the_learned_gait_at_once(slope, currents):
     task, res = slope
+    I_d, I = currents
     o = L.outcome(task, res["rec1"], res["rec2"], res["t_converged"], res["w1"], res["w2"])
-    assert o["learned_period"] == 8
-    assert o["reload_selects_at_once"], o                 # p = 8 from the tick the slope is sensed
+    assert o["learned_period"] == min(I, key=lambda p: abs(I[p] - I_d))
+    assert o["reload_selects_at_once"], o                 # the learned gait from the tick the slope is sensed
     assert o["reload_sensor_on_s"] is not None and o["reload_sensor_on_s"] < 60
-    assert o["reload_weight_change"] < 0.2, o             # the climb onto the slope costs a little
+    # the 20 s mean of the error still holds the climb onto the soil for the first 20 s on it:
+    # the weight moves a little, and stays inside the learned gait's band of v
+    thresholds, periods = L.learner_map(task)
+    band = periods.index(o["learned_period"])
+    assert o["reload_weight_change"] < 0.5 * (thresholds[band] - thresholds[band - 1]), o
+    assert thresholds[band - 1] <= res["w2"][0] < thresholds[band], o
 
 
 def test_escape_learning_steps_to_the_tripod_and_the_reload_escapes_at_once(tmp_path):
