@@ -279,8 +279,16 @@ def plot_fig4b(task: Task, rec1: Recording, rec2: Recording, t_c: float | None, 
 
 
 # ----- the experiment ---------------------------------------------------------------------------
+def _examples(text: str) -> list[str]:
+    names = [v.strip() for v in text.split(",")]
+    unknown = [n for n in names if n not in TASKS]
+    if unknown:
+        raise argparse.ArgumentTypeError(f"unknown example(s) {unknown}; choose from {sorted(TASKS)}")
+    return names
+
+
 def _args(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--examples", type=lambda s: s.split(","), default=["slope", "escape"],
+    p.add_argument("--examples", type=_examples, default=["slope", "escape"],
                    help="slope, escape or both (default)")
     p.add_argument("--measure-seconds", type=float, default=150.0,
                    help="simulated seconds of each gait's slope-current run (default 150)")
@@ -307,9 +315,6 @@ def learning(args: argparse.Namespace) -> int:
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     sets = _parse_set(args.set)
-    unknown = set(args.examples) - set(TASKS)
-    if unknown:
-        raise SystemExit(f"learning: unknown example(s) {sorted(unknown)}; choose from {sorted(TASKS)}")
     I_d = None
     slope_rows: list[dict[str, Any]] = []
     jobs_sets = {n: tuple(sets) for n in args.examples}

@@ -705,11 +705,12 @@ def main(args: argparse.Namespace) -> int:
             print(f"{sc.name:{width}s}  {sc.row}: {sc.expect} ({sc.world}, {sc.seconds:g} s)")
         return 0
     from cpgflow.runtime.cli import _parse_set
+    from cpgflow.runtime.yamlio import write_atomic
+    args.out.mkdir(parents=True, exist_ok=True)      # before the run: a bad --out fails at once
     run = run_scenario(args.name, args.seed, _parse_set(args.set), progress=not args.quiet)
     v = verdict(run)
-    args.out.mkdir(parents=True, exist_ok=True)
     stem = f"{args.name}" if args.seed == 0 else f"{args.name}_seed{args.seed}"
-    (args.out / f"{stem}.json").write_text(json.dumps(v, indent=2) + "\n")
+    write_atomic(args.out / f"{stem}.json", json.dumps(v, indent=2) + "\n")
     plot_run(run, args.out / f"{stem}.png", v)
     print(json.dumps({k: v[k] for k in ("scenario", "passed", "measured", "seed")}))
     return 0 if v["passed"] else 1

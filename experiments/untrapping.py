@@ -253,10 +253,20 @@ def kerb_height(world: str = WORLD) -> float:
 
 
 # ----- the experiment ---------------------------------------------------------------------------
+def _conditions(text: str) -> list[str]:
+    """``--periods``: comma-separated K (a forced period) or lcK (losing contact selects K)."""
+    items = [v.strip() for v in text.split(",")]
+    for v in items:
+        k = v[len(SWITCH):] if v.startswith(SWITCH) else v
+        if not k.isdigit() or not 1 <= int(k) <= 12:
+            raise argparse.ArgumentTypeError(f"{v!r} is neither a period K (1-12) nor lcK")
+    return items
+
+
 def _args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--seeds", type=int, default=10, help="trials per condition, seeds 1..N (default 10)")
     p.add_argument("--seconds", type=float, default=90.0, help="simulated seconds per trial (default 90)")
-    p.add_argument("--periods", type=lambda s: [v.strip() for v in s.split(",")], default=["5", "8", "lc8"],
+    p.add_argument("--periods", type=_conditions, default=["5", "8", "lc8"],
                    help="periodic conditions to compare: K forces period K throughout, lcK is the normal "
                         "controller with period K instead of chaos on losing ground contact (default "
                         "5,8,lc8: the level-floor and the rough-terrain gait, and a switch to the latter)")

@@ -160,6 +160,8 @@ def _type_name(annotation: Any) -> str:
 def cmd_experiment(args) -> int:
     exp = args.experiment_obj
     start = time.perf_counter()
+    if getattr(args, "out", None):
+        Path(args.out).mkdir(parents=True, exist_ok=True)   # before the work: a bad --out fails at once
     code = exp.run(args)
     if not args.quiet:
         print(f"{exp.name}: done in {time.perf_counter() - start:.1f} s, results in {args.out}")
@@ -250,6 +252,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 130
     except BrokenPipeError:
         return 0
+    except OSError as exc:               # an output folder that cannot be made or written, ...
+        where = f" '{exc.filename}'" if exc.filename else ""
+        print(f"error: cannot write{where}: {exc.strerror or exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
 
 
 if __name__ == "__main__":

@@ -149,7 +149,10 @@ def test_same_seed_gives_a_bit_identical_recording(main_runs):
 def test_interrupted_main_job_keeps_what_it_recorded(tmp_path):
     out = tmp_path / "run"
     proc = subprocess.Popen([sys.executable, "-m", "cpgflow.runtime.cli", "run", "--seconds", "600",
-                             "--world", "flat", "--out", str(out)], stderr=subprocess.PIPE, text=True)
+                             "--world", "flat", "--out", str(out)], stderr=subprocess.PIPE, text=True,
+                            # a shell that starts this suite in the background ignores SIGINT in its
+                            # children; the run must see Ctrl-C as an interactive user's would
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     seen = ""
     while "flat [" not in seen:            # the progress bar: the loop is running
         ch = proc.stderr.read(1)

@@ -57,3 +57,13 @@ def test_parcours_shows_at_least_eight_behaviours_in_one_run():
     assert kinds[0] == "tetrapod (level floor)"
     assert first["slow wave (default)"] < first["fast wave (upward slope)"] < first["transition gait (downward slope)"]
     assert first["transition gait (downward slope)"] < first["tripod toward the light"] < first["resting (strong light)"]
+
+
+@pytest.mark.parametrize("argv", [["scenario", "light", "-q"], ["experiment", "learning", "-q"]])
+def test_an_unwritable_out_folder_is_an_error_before_any_simulation(argv, tmp_path, capsys):
+    blocker = tmp_path / "a_file"
+    blocker.write_text("")
+    out = blocker / "runs"
+    assert main([*argv, "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("error: cannot write") and str(out) in err and "Traceback" not in err
