@@ -348,6 +348,7 @@ def learning(args: argparse.Namespace) -> int:
         lines += [f"| p = {r['period']} ({r['gait']}) | {r['mean_current_A']:.2f} | {r['mean_current_A'] - I_d:+.2f} | "
                   f"{', '.join(f'{x:.2f}' for x in r['per_run_A'])} | {r['seconds_on_slope']:.0f} |" for r in slope_rows]
         lines += ["", f"Closest to I_d: p = {closest['period']} ({closest['gait']}).", ""]
+    reload_notes = []
     lines += ["### Learning and reloading", "",
               "| example | gait learned | converged after (s) | ω_s | ω_g (gyro) | reload: gait while the stimulus is on | "
               "reload: weight change | weights |", "|---|---|---|---|---|---|---|---|"]
@@ -366,8 +367,16 @@ def learning(args: argparse.Namespace) -> int:
                      f"{o['w_gyro']:.4f} | {', '.join(f'p = {q}' for q in o['reload_periods_while_on'])}"
                      f"{' (at once)' if o['reload_selects_at_once'] else ''} | {o['reload_weight_change']:.4f} | "
                      f"`{res['weights_file']}` |")
+        if o["reload_selects_at_once"]:
+            reload_notes.append(
+                f"{task.name}: the stored weights select p = {o['learned_period']} from the first tick the stimulus is "
+                f"sensed (at {o['reload_sensor_on_s']:.0f} s); ω_s then changes by {o['reload_weight_change']:.3f} "
+                f"({100 * o['reload_weight_change'] / max(abs(o['w_sensor']), 1e-12):.1f} % of its learned value)"
+                + (", while the 20 s mean of the error still holds the cost of climbing onto the soil, which every "
+                   "gait pays at the foot of the slope" if task is SLOPE else "") + ".")
     keys = ["task", "learned_period", "learned_gait", "converged_s", "w_sensor", "w_gyro", "reload_sensor_on_s",
             "reload_selects_at_once", "reload_weight_change", "reload_error_max"]
+    lines += [""] + [f"- {n}" for n in reload_notes]
     write_csv(out / "learning.csv", keys, [["" if r[k] is None else r[k] for k in keys] for r in rows])
     md = "\n".join(lines) + "\n"
     (out / "learning.md").write_text(md)
@@ -375,7 +384,10 @@ def learning(args: argparse.Namespace) -> int:
     (out / "summary.md").write_text(
         "## Learning the gait (paper Fig. 4)\n\n"
         "The learning neuron in the closed loop: experiment 1 learns from scratch and stores the weights, "
-        "experiment 2 loads them.\n\n" + md + "\n"
+        "experiment 2 loads them. The slope example's world is `learn_slope` (level floor, then a 12° slope of "
+        "loose soil); which gait saves energy there is measured, not assumed: the paper's robot found the slow "
+        "wave (p = 9) on its slope, the learning must stop at whichever gait is closest to I_d on this one.\n\n"
+        + md + "\n"
         + "".join(f"![{n}]({n})\n\n" for n in figs)
         + f"Figures: {', '.join(f'`{n}`' for n in figs)}. Data: `learning.csv`"
         + (", `currents.csv`" if slope_rows else "") + ".\n")

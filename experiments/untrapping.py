@@ -302,7 +302,9 @@ def untrapping(args: argparse.Namespace) -> int:
         "## Self-untrapping (paper Fig. 3D, E)\n\n"
         f"World `{args.world}`: the right front foot starts in a pit 8 cm wide and 10 cm deep behind a "
         f"{100 * kerb_height(args.world):.2f} cm kerb; {args.seeds} seeds (sensor noise and a start offset of "
-        f"±{1000 * JITTER_M:.0f} mm, ±{JITTER_DEG:g}°), {args.seconds:.0f} s each. Losing ground contact: {sets}.\n\n"
+        f"±{1000 * JITTER_M:.0f} mm, ±{JITTER_DEG:g}°), {args.seconds:.0f} s each. Losing ground contact: {sets} (the shipped detector "
+        "waits for more than three feet off, the robot stranded on a crest; a single caught leg leaves 1.8-2.0 feet "
+        "off on average, against 0.9-1.45 walking freely on level floor).\n\n"
         + md + ("\n![foot contacts with chaos and with a periodic gait](untrapping.png)\n\n"
                 "Figures: `untrapping.png`. Data: `untrapping.csv`.\n" if pair else ""))
     if not args.quiet:
