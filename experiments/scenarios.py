@@ -560,7 +560,10 @@ def judge_default(run: Run, t=DEFAULT):
 EXTRA_PROBES = [flag_key(n) for n in FLAGS] + [FEET_OFF]
 
 
-def run_scenario(name: str, seed: int = 0, sets: Sequence[tuple[str, Any]] = (), progress: bool = False) -> Run:
+def run_scenario(name: str, seed: int = 0, sets: Sequence[tuple[str, Any]] = (), progress: bool = False,
+                 keep_partial: Path | None = None) -> Run:
+    """Run scenario ``name`` in the closed loop. ``keep_partial``: if the run fails or is
+    interrupted, what it recorded so far is saved there (``.npz``) before the error propagates."""
     sc = get(name)
     g = closed_loop_graph(world=sc.world, seed=seed, sets=sets)
     probes = list(dict.fromkeys([*g.probes, *EXTRA_PROBES]))
@@ -578,6 +581,13 @@ def run_scenario(name: str, seed: int = 0, sets: Sequence[tuple[str, Any]] = (),
             if cut > t:
                 parts.append(sim.run(cut - t, progress=f"{name}" if progress else False))
                 t = cut
+    except BaseException:
+        if keep_partial is not None:
+            if sim.partial is not None and sim.partial.ticks:
+                parts.append(sim.partial)
+            if parts:
+                Recording.concat(parts).save(keep_partial)
+        raise
     finally:
         close_robot(sim)
     rec = Recording.concat(parts)
@@ -691,9 +701,12 @@ def add_arguments(sp: argparse.ArgumentParser) -> None:
     sp.add_argument("--list", action="store_true", help="list the scenarios and exit")
     sp.add_argument("--seed", type=int, default=0, help="sensor-noise seed (default 0)")
     sp.add_argument("--out", type=Path, default=Path("runs") / "scenarios",
-                    help="folder for NAME.png and NAME.json (default runs/scenarios)")
+                    help="folder for NAME.png, NAME.json (and NAME.npz) (default runs/scenarios)")
     sp.add_argument("--set", action="append", default=[], metavar="BLOCK.PARAM=VALUE",
                     help="override a closed-loop graph parameter (repeatable)")
+    sp.add_argument("--recording", action="store_true",
+                    help="also write the run's recording, NAME.npz (kept if the run fails or is interrupted)")
+    sp.add_argument("--gui", action="store_true", help="show the pybullet window")
     sp.add_argument("--quiet", "-q", action="store_true", help="no progress bar")
 
 
@@ -707,9 +720,13 @@ def main(args: argparse.Namespace) -> int:
     from cpgflow.runtime.cli import _parse_set
     from cpgflow.runtime.yamlio import write_atomic
     args.out.mkdir(parents=True, exist_ok=True)      # before the run: a bad --out fails at once
-    run = run_scenario(args.name, args.seed, _parse_set(args.set), progress=not args.quiet)
-    v = verdict(run)
     stem = f"{args.name}" if args.seed == 0 else f"{args.name}_seed{args.seed}"
+    sets = [*_parse_set(args.set), *((("robot.gui", True),) if args.gui else ())]
+    npz = args.out / f"{stem}.npz" if args.recording else None
+    run = run_scenario(args.name, args.seed, sets, progress=not args.quiet, keep_partial=npz)
+    if npz is not None:
+        run.rec.save(npz)
+    v = verdict(run)
     write_atomic(args.out / f"{stem}.json", json.dumps(v, indent=2) + "\n")
     plot_run(run, args.out / f"{stem}.png", v)
     print(json.dumps({k: v[k] for k in ("scenario", "passed", "measured", "seed")}))
