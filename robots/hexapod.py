@@ -23,12 +23,15 @@ from __future__ import annotations
 import math
 import os
 import tempfile
+import sys
 import time
 from typing import Iterator
 
 import numpy as np
 import pybullet
 from pydantic import BaseModel, ConfigDict, Field
+
+from cpgflow.runtime.errors import RunError
 
 LEGS = ("R1", "R2", "R3", "L1", "L2", "L3")
 LEG_JOINTS = ("TC", "CTr", "FTi")
@@ -281,6 +284,9 @@ class Hexapod:
         self.params = p = params or HexapodParams()
         self.world = _worlds.resolve(world)
         self.gui = gui
+        if gui and sys.platform.startswith("linux") and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+            # pybullet would end the whole process ("cannot connect to X server")
+            raise RunError("the pybullet window (--gui) needs a display, and DISPLAY is not set; run without --gui")
         self.cid = cid = pybullet.connect(pybullet.GUI if gui else pybullet.DIRECT)
         pybullet.setPhysicsEngineParameter(fixedTimeStep=p.physics.time_step, numSubSteps=0,
                                            numSolverIterations=p.physics.solver_iterations,

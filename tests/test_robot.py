@@ -13,6 +13,7 @@ from cpgflow.robots.hexapod import JOINT_WINDOWS, LEGS, Hexapod, HexapodParams, 
 from cpgflow.robots.sensors import CHANNELS, SensorParams, as_vector
 from cpgflow.robots.worlds import (WORLDS_DIR, Light, Obstacle, Predator, World, WorldError,
                                    load_world)
+from cpgflow.runtime.errors import RunError
 
 PARAMS = HexapodParams()
 DT = PARAMS.physics.control_dt
@@ -271,3 +272,11 @@ def test_tilting_the_robot_raises_the_inclinometer_pitch():
         tilted = robot.step(PARAMS.neutral_pose())["IM"][0]
     assert abs(level) < 0.05
     assert tilted == pytest.approx(0.3, abs=0.05)   # nose up by 0.3 rad
+
+
+def test_gui_without_a_display_is_a_clear_error_not_an_exit_from_pybullet(monkeypatch):
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    monkeypatch.setattr("sys.platform", "linux")
+    with pytest.raises(RunError, match="needs a display"):
+        Hexapod("flat", gui=True)
