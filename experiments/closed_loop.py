@@ -52,6 +52,7 @@ import numpy as np
 
 from cpgflow.runtime import Graph, Recording
 from cpgflow.runtime.errors import RunError
+from cpgflow.runtime.yamlio import write_atomic
 
 from . import experiment
 
@@ -332,7 +333,7 @@ def write_run(out: Path, rec: Recording, world, args: argparse.Namespace, status
     summ = {"status": status, "world": world.name, "seed": args.seed, **summary(rec),
             "wall_s": wall, "real_time_factor": rec.ticks * rec.dt / wall if wall > 0 else None,
             "recording": sorted(rec)}
-    (out / "summary.json").write_text(json.dumps(summ, indent=2) + "\n")
+    write_atomic(out / "summary.json", json.dumps(summ, indent=2) + "\n")
     plot_trajectory(rec, world, out / "trajectory.png")
     plot_period(rec, out / "period.png")
     plot_footfall(rec, out / "footfall.png")

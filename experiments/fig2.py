@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import io
 import time
 from pathlib import Path
 
@@ -19,6 +20,7 @@ import numpy as np
 from cpgflow.runtime import Graph
 from cpgflow.runtime.model import InputSpec
 from cpgflow.runtime.progress import Progress
+from cpgflow.runtime.yamlio import write_atomic
 
 from . import experiment
 
@@ -97,11 +99,12 @@ def correctly_controlled(x1: np.ndarray, x2: np.ndarray, p: np.ndarray, window: 
 
 # ----- output -------------------------------------------------------------------------------------
 def write_csv(path: Path, header: list[str], rows) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    with open(path, "w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow(header)
-        w.writerows(rows)
+    """A CSV table, written atomically."""
+    buf = io.StringIO(newline="")
+    w = csv.writer(buf)
+    w.writerow(header)
+    w.writerows(rows)
+    write_atomic(path, buf.getvalue())
 
 
 def _pyplot():

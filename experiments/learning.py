@@ -35,6 +35,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from cpgflow.runtime import Recording
+from cpgflow.runtime.yamlio import write_atomic
 
 from . import experiment
 from .closed_loop import GAIT_NAMES, PERIOD, close_robot, closed_loop_graph, run_gait, ticks_for
@@ -309,6 +310,8 @@ def _pool(workers: int):
 def learning(args: argparse.Namespace) -> int:
     from cpgflow.runtime.cli import _parse_set
 
+    from cpgflow.runtime.progress import Progress
+
     from .fig2 import write_csv
 
     start = time.perf_counter()
@@ -321,14 +324,23 @@ def learning(args: argparse.Namespace) -> int:
     if "slope" in args.examples:
         I_d = default_current(seed=args.seed)
         jobs_sets["slope"] = (*sets, ("controller.gait.error.I_d", I_d / current_scale()))
+    measure = ([(p, args.measure_seconds, s) for p in learner_map(SLOPE)[1] for s in range(args.measure_seeds)]
+               if "slope" in args.examples else [])
+    bar = Progress(len(args.examples) + len(measure), "learning (runs)", enabled=not args.quiet)
+    done = [0]
+
+    def tick(_):
+        done[0] += 1
+        bar.update(done[0])
+
     with _pool(args.workers) as pool:
-        learn = [pool.apply_async(learn_and_reload, ((TASKS[n], out, jobs_sets[n], args.seed),))
+        learn = [pool.apply_async(learn_and_reload, ((TASKS[n], out, jobs_sets[n], args.seed),), callback=tick)
                  for n in args.examples]
-        if "slope" in args.examples:
-            runs = pool.map(slope_current, [(p, args.measure_seconds, s) for p in learner_map(SLOPE)[1]
-                                            for s in range(args.measure_seeds)])
-            slope_rows = average_runs(runs)
+        currents = [pool.apply_async(slope_current, (job,), callback=tick) for job in measure]
+        if measure:
+            slope_rows = average_runs([r.get() for r in currents])
         results = [r.get() for r in learn]
+    bar.close()
 
     lines, rows = [], []
     if slope_rows:
@@ -379,9 +391,9 @@ def learning(args: argparse.Namespace) -> int:
     lines += [""] + [f"- {n}" for n in reload_notes]
     write_csv(out / "learning.csv", keys, [["" if r[k] is None else r[k] for k in keys] for r in rows])
     md = "\n".join(lines) + "\n"
-    (out / "learning.md").write_text(md)
+    write_atomic(out / "learning.md", md)
     figs = [f"learning_{n}.png" for n in summary]
-    (out / "summary.md").write_text(
+    write_atomic(out / "summary.md",
         "## Learning the gait (paper Fig. 4)\n\n"
         "The learning neuron in the closed loop: experiment 1 learns from scratch and stores the weights, "
         "experiment 2 loads them. The slope example's world is `learn_slope` (level floor, then a 12° slope of "

@@ -23,6 +23,7 @@ from pathlib import Path
 from typing import Any
 
 from cpgflow.runtime import Recording
+from cpgflow.runtime.yamlio import write_atomic
 
 from . import experiment
 from .closed_loop import LEGS, _pyplot, close_robot, closed_loop_graph, ticks_for, world_of, write_run
@@ -101,7 +102,7 @@ def write_parcours(out: Path, rec: Recording, world, seed: int) -> dict[str, Any
     result = {"world": world.name, "seed": seed, "simulated_s": rec.ticks * rec.dt,
               "min_episode_s": MIN_EPISODE_S, "behaviours_shown": len(kinds), "behaviours": kinds,
               "episodes": [{"behaviour": b, "start_s": round(t0, 2), "end_s": round(t1, 2)} for b, t0, t1 in eps]}
-    (out / "parcours.json").write_text(json.dumps(result, indent=2) + "\n")
+    write_atomic(out / "parcours.json", json.dumps(result, indent=2) + "\n")
     plot_parcours(rec, world, out / "parcours.png")
     return result
 

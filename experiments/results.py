@@ -17,6 +17,8 @@ import time
 from pathlib import Path
 from typing import Any
 
+from cpgflow.runtime.yamlio import write_atomic
+
 from . import REGISTRY, experiment
 
 FIGURES = "results"
@@ -44,13 +46,23 @@ def _scenario_job(job: tuple[str, int, str | None]) -> dict[str, Any]:
     return v
 
 
-def run_scenarios(names: list[str], seeds: list[int], fig_dir: Path, workers: int) -> dict[tuple[str, int], dict]:
+def run_scenarios(names: list[str], seeds: list[int], fig_dir: Path, workers: int,
+                  progress: bool = False) -> dict[tuple[str, int], dict]:
+    from cpgflow.runtime.progress import Progress
+
     jobs = [(n, s, str(fig_dir / f"{n}.png") if s == seeds[0] else None) for n in names for s in seeds]
+    bar = Progress(len(jobs), "scenarios", enabled=progress)
+    verdicts = []
     if workers > 1:
         with multiprocessing.get_context("spawn").Pool(workers) as pool:
-            verdicts = pool.map(_scenario_job, jobs, chunksize=1)
+            for v in pool.imap(_scenario_job, jobs, chunksize=1):
+                verdicts.append(v)
+                bar.update(len(verdicts))
     else:
-        verdicts = [_scenario_job(j) for j in jobs]
+        for j in jobs:
+            verdicts.append(_scenario_job(j))
+            bar.update(len(verdicts))
+    bar.close()
     return {(j[0], j[1]): v for j, v in zip(jobs, verdicts)}
 
 
@@ -145,7 +157,7 @@ def results(args: argparse.Namespace) -> int:
     fig_dir.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
     names = args.scenarios or list(SCENARIOS)
-    verdicts = run_scenarios(names, args.seeds, fig_dir, args.workers)
+    verdicts = run_scenarios(names, args.seeds, fig_dir, args.workers, progress=not args.quiet)
     sections = [scenarios_section(verdicts, names, args.seeds)]
     if not args.no_parcours:
         rec, world, _ = run_parcours(args.seeds[0], SECONDS, progress=not args.quiet)
@@ -158,7 +170,7 @@ def results(args: argparse.Namespace) -> int:
             f"(this page: {time.perf_counter() - start:.0f} s of wall time on the project's 2-core machine). "
             f"{len(verdicts) - len(failed)} of {len(verdicts)} scenario runs passed"
             + (f"; failed: {', '.join(failed)}." if failed else "."), ""]
-    (out / "results.md").write_text("\n".join(head) + "\n" + "\n".join(sections))
+    write_atomic(out / "results.md", "\n".join(head) + "\n" + "\n".join(sections))
     if not args.quiet:
         print(f"results: {len(verdicts) - len(failed)}/{len(verdicts)} scenario runs passed -> {out / 'results.md'}")
     return 0 if not failed else 1

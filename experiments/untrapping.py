@@ -39,6 +39,8 @@ from typing import Any, Sequence
 
 import numpy as np
 
+from cpgflow.runtime.yamlio import write_atomic
+
 from . import experiment
 from .closed_loop import LEGS, PERIOD, POSE, close_robot, closed_loop_graph, contacts, footfall_axes, ticks_for
 
@@ -82,7 +84,7 @@ class Trap:
 def trap_world(seed: int, folder: Path, world: str = WORLD) -> Path:
     """The trap world with the start pose of ``seed``, written to ``folder``."""
     from cpgflow.robots.worlds import Start, load_world
-    from cpgflow.runtime.yamlio import dump_yaml, write_atomic
+    from cpgflow.runtime.yamlio import dump_yaml
 
     w = load_world(world)
     rng = np.random.default_rng(seed)
@@ -293,12 +295,12 @@ def untrapping(args: argparse.Namespace) -> int:
     write_csv(out / "untrapping.csv", keys, [["" if r[k] is None else r[k] for k in keys] for r in rows])
     summary = table(rows)
     md = markdown_table(summary, args.seconds)
-    (out / "untrapping.md").write_text(md)
+    write_atomic(out / "untrapping.md", md)
     pair = pick_pair(rows, conditions[1]) if len(conditions) > 1 else None
     if pair:
         plot_contacts(*pair, kerb_height(args.world), out / "untrapping.png")
     sets = ", ".join(f"`{k} = {v}`" for k, v in CONTACT_SETS)
-    (out / "summary.md").write_text(
+    write_atomic(out / "summary.md", 
         "## Self-untrapping (paper Fig. 3D, E)\n\n"
         f"World `{args.world}`: the right front foot starts in a pit 8 cm wide and 10 cm deep behind a "
         f"{100 * kerb_height(args.world):.2f} cm kerb; {args.seeds} seeds (sensor noise and a start offset of "

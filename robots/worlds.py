@@ -28,7 +28,7 @@ import numpy as np
 import pybullet
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
-from cpgflow.runtime.errors import CpgflowError, ErrorList, Location
+from cpgflow.runtime.errors import CpgflowError, ErrorList
 from cpgflow.runtime.yamlio import Positions, load_yaml_file
 
 WORLDS_DIR = Path(__file__).parent / "worlds"

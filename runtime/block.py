@@ -23,7 +23,7 @@ both modes then compute bit-identical values.
 from __future__ import annotations
 
 import inspect
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Annotated, Any, Callable, ClassVar
 
 import numpy as np

@@ -16,7 +16,7 @@ from pydantic import ValidationError
 
 from .block import Block
 from .errors import GraphError, Location
-from .model import NAME_PATTERN, RESERVED, BlockSpec, GraphSpec, InputSpec
+from .model import NAME_PATTERN, RESERVED, GraphSpec, InputSpec
 from .registry import resolve, type_path
 from .yamlio import Positions, dump_yaml, load_yaml, load_yaml_file, write_atomic
 

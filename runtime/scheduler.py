@@ -19,7 +19,6 @@ between.
 from __future__ import annotations
 
 import copy
-import time as _time
 import zlib
 from dataclasses import dataclass
 from typing import Any, Callable
