@@ -31,6 +31,7 @@ against 1.45 and 0.9 when walking freely on level floor, while the shipped defau
 from __future__ import annotations
 
 import argparse
+import math
 import multiprocessing
 import time
 from dataclasses import dataclass
@@ -175,18 +176,34 @@ def label(condition: str) -> str:
     return f"periodic p = {condition} ({GAIT_NAMES.get(int(condition), '')}), forced"
 
 
+def mcnemar_p(b: int, c: int) -> float:
+    """One-sided exact McNemar test for paired trials: the probability of ``b`` or more of the
+    ``b + c`` discordant seeds going the first condition's way if both were equally good."""
+    n = b + c
+    return 1.0 if n == 0 else sum(math.comb(n, k) for k in range(b, n + 1)) / 2 ** n
+
+
 def table(rows: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
     """Per condition: escapes/seeds, median time to escape and to free the leg (over the trials
-    where it happened)."""
+    where it happened), and the paired comparison with chaos (same seeds): the seeds only chaos
+    escaped, those only this condition escaped, and the one-sided exact McNemar p."""
     out = []
+    chaos = {r["seed"]: r["escaped"] for r in rows if r["condition"] == CHAOS}
     for c in dict.fromkeys(r["condition"] for r in rows):
         rs = [r for r in rows if r["condition"] == c]
         esc = [r["t_escape_s"] for r in rs if r["escaped"]]
         freed = [r["t_leg_freed_s"] for r in rs if r["t_leg_freed_s"] is not None]
-        out.append({"condition": c, "escaped": len(esc), "seeds": len(rs),
-                    "median_escape_s": float(np.median(esc)) if esc else None,
-                    "leg_freed": len(freed), "median_leg_freed_s": float(np.median(freed)) if freed else None,
-                    "median_chaos_s": float(np.median([r["chaos_s"] for r in rs]))})
+        row = {"condition": c, "escaped": len(esc), "seeds": len(rs),
+               "median_escape_s": float(np.median(esc)) if esc else None,
+               "leg_freed": len(freed), "median_leg_freed_s": float(np.median(freed)) if freed else None,
+               "median_chaos_s": float(np.median([r["chaos_s"] for r in rs])),
+               "chaos_only": None, "this_only": None, "p_chaos_better": None}
+        if c != CHAOS and chaos:
+            paired = [(chaos[r["seed"]], r["escaped"]) for r in rs if r["seed"] in chaos]
+            b = sum(1 for x, y in paired if x and not y)
+            d = sum(1 for x, y in paired if y and not x)
+            row.update(chaos_only=b, this_only=d, p_chaos_better=mcnemar_p(b, d))
+        out.append(row)
     return out
 
 
@@ -196,12 +213,16 @@ def _s(x: float | None) -> str:
 
 def markdown_table(summary: Sequence[dict[str, Any]], seconds: float) -> str:
     lines = [f"| controller | escaped (base > {AWAY_M:.2f} m from the pit within {seconds:.0f} s) | "
-             "median time to escape (s) | leg freed | median time to free the leg (s) | median time in chaos (s) |",
-             "|---|---|---|---|---|---|"]
+             "median time to escape (s) | leg freed | median time to free the leg (s) | median time in chaos (s) | "
+             "same seeds: only chaos escaped / only this | p (chaos escapes more often) |",
+             "|---|---|---|---|---|---|---|---|"]
     for s in summary:
+        paired = "—" if s["chaos_only"] is None else f"{s['chaos_only']} / {s['this_only']}"
+        p = "—" if s["p_chaos_better"] is None else f"{s['p_chaos_better']:.3g}"
         lines.append(f"| {label(s['condition'])} | {s['escaped']}/{s['seeds']} | {_s(s['median_escape_s'])} | "
-                     f"{s['leg_freed']}/{s['seeds']} | {_s(s['median_leg_freed_s'])} | {_s(s['median_chaos_s'])} |")
-    return "\n".join(lines) + "\n"
+                     f"{s['leg_freed']}/{s['seeds']} | {_s(s['median_leg_freed_s'])} | {_s(s['median_chaos_s'])} | "
+                     f"{paired} | {p} |")
+    return "\n".join(lines) + "\n\np: one-sided exact McNemar test over the paired seeds.\n"
 
 
 def plot_contacts(chaos: dict[str, Any], periodic: dict[str, Any], kerb: float, path: Path) -> None:
@@ -266,7 +287,7 @@ def _conditions(text: str) -> list[str]:
 
 
 def _args(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--seeds", type=int, default=10, help="trials per condition, seeds 1..N (default 10)")
+    p.add_argument("--seeds", type=int, default=20, help="trials per condition, seeds 1..N (default 20)")
     p.add_argument("--seconds", type=float, default=90.0, help="simulated seconds per trial (default 90)")
     p.add_argument("--periods", type=_conditions, default=["5", "8", "lc8"],
                    help="periodic conditions to compare: K forces period K throughout, lcK is the normal "
@@ -316,6 +337,7 @@ def untrapping(args: argparse.Namespace) -> int:
         print(f"untrapping: wrote {out / 'untrapping.md'}, {out / 'untrapping.png'} in "
               f"{time.perf_counter() - start:.1f} s")
     chaos, *periodic = summary
-    if not all(chaos["escaped"] > s["escaped"] for s in periodic):
-        print("untrapping: WARNING chaos did not escape more often than every periodic gait")
+    weak = [label(s["condition"]) for s in periodic if not chaos["escaped"] > s["escaped"]]
+    if weak:
+        print(f"untrapping: WARNING chaos did not escape more often than: {'; '.join(weak)}")
     return 0

@@ -1,5 +1,5 @@
 """Self-untrapping (paper Fig. 3D, E) in the trap world: a leg caught in a pit is freed by chaos,
-not by a periodic gait. Three seeds, 45 simulated seconds each (the full experiment: ten, 90 s)."""
+not by a periodic gait. Three seeds, 45 simulated seconds each (the full experiment: twenty, 90 s)."""
 import csv
 
 import numpy as np
@@ -56,3 +56,16 @@ def test_the_experiment_writes_the_table_the_plot_and_a_summary_section(run):
     assert summary.startswith("## Self-untrapping") and "untrapping.png" in summary and table in summary
     assert (out / "untrapping.png").stat().st_size > 10_000
     assert len(list((out / "worlds").glob("trap_seed*.yaml"))) == SEEDS   # the start pose of each seed
+
+
+def test_the_paired_comparison_counts_discordant_seeds_and_its_exact_p():
+    from cpgflow.experiments.untrapping import CHAOS, mcnemar_p, table
+
+    assert mcnemar_p(6, 0) == pytest.approx(1 / 64) and mcnemar_p(0, 0) == 1.0
+    assert mcnemar_p(8, 2) == pytest.approx(sum(__import__("math").comb(10, k) for k in (8, 9, 10)) / 1024)
+    rows = [{"condition": c, "seed": s, "escaped": e, "t_escape_s": 1.0 if e else None, "t_leg_freed_s": None,
+             "chaos_s": 0.0} for c, s, e in [(CHAOS, 1, True), (CHAOS, 2, True), (CHAOS, 3, False),
+                                              ("5", 1, False), ("5", 2, True), ("5", 3, True)]]
+    chaos, periodic = table(rows)
+    assert chaos["chaos_only"] is None
+    assert (periodic["chaos_only"], periodic["this_only"]) == (1, 1) and periodic["p_chaos_better"] == 0.75
