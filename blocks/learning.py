@@ -89,6 +89,10 @@ class LearningNeuron(Block):
         weights_file: str | None = Field(None, description="YAML weight file to start from (relative to the "
                                          "working directory); sensors it does not name start from w0")
         learn: bool = Field(True, description="false freezes the weights (replay a learned map)")
+        eligibility: int = Field(0, ge=0, description="0: the paper's rule dω_i = α·e·s_i. N > 0: a weight "
+                                 "learns from its sensor's minimum over the last N ticks instead, so that an "
+                                 "averaged error is credited only to a sensor that was on throughout the "
+                                 "average (set N to the error's window) [D]")
 
         @field_validator("sensors")
         @classmethod
@@ -139,18 +143,26 @@ class LearningNeuron(Block):
         n = len(self.sensors)
         return (State("v"),
                 State("p", lambda b: b.period(0.0), "int64"),
-                State("w", lambda b: b._w_init, shape=(n,)))
+                State("w", lambda b: b._w_init, shape=(n,)),
+                State("recent", shape=(max(self.eligibility, 1), n),
+                      doc="the sensors of the last `eligibility` ticks (unused when it is 0)"),
+                State("k", 0, "int64", doc="write position in `recent`"))
 
     def period(self, v):
         """The fixed monotone map v -> p."""
         return self._periods[np.searchsorted(self._thresholds, v, side="right")]
 
-    def update(self, e, w, *s):
+    def update(self, e, w, recent, k, *s):
         s = self.m.stack(s)
         v = self.m.sum(w * s)
         if self.learn:
-            w = w + self.alpha * self.m.asarray(e)[..., None] * s
-        return v, self.period(v), w
+            eligible = s
+            if self.eligibility:
+                recent[..., ring_slot(k), :] = s
+                k = (k + 1) % self.eligibility
+                eligible = np.min(recent, axis=-2)
+            w = w + self.alpha * self.m.asarray(e)[..., None] * eligible
+        return v, self.period(v), w, recent, k
 
 
 def save_weights(path: str | Path, sim: Any, block: str, instance: int = 0) -> Path:

@@ -71,7 +71,7 @@ class Task:
 
 SLOPE = Task("slope", "energy-hungry slope: the current error", "amos_wd06_learning_closed_loop.yaml",
              "learn_slope", "controller.gait.s_IM.y", "controller.gait.s_GR.y", "robot.I",
-             "motor current I_a (A)", max_seconds=480.0, settle=30.0, after=20.0, reload_seconds=70.0)
+             "motor current I_a (A)", max_seconds=600.0, settle=30.0, after=20.0, reload_seconds=70.0)
 ESCAPE = Task("escape", "predator: the pain error", "amos_wd06_learning_escape_closed_loop.yaml",
               "learn_escape", "controller.pre.predator.y", "controller.gait.s_GR.y", "controller.gait.pain.y",
               "pain (predator close behind)", max_seconds=360.0, settle=20.0, after=20.0, reload_seconds=45.0)
@@ -383,9 +383,7 @@ def learning(args: argparse.Namespace) -> int:
             reload_notes.append(
                 f"{task.name}: the stored weights select p = {o['learned_period']} from the first tick the stimulus is "
                 f"sensed (at {o['reload_sensor_on_s']:.0f} s); ω_s then changes by {o['reload_weight_change']:.3f} "
-                f"({100 * o['reload_weight_change'] / max(abs(o['w_sensor']), 1e-12):.1f} % of its learned value)"
-                + (", while the 20 s mean of the error still holds the cost of climbing onto the soil, which every "
-                   "gait pays at the foot of the slope" if task is SLOPE else "") + ".")
+                f"({100 * o['reload_weight_change'] / max(abs(o['w_sensor']), 1e-12):.1f} % of its learned value).")
     keys = ["task", "learned_period", "learned_gait", "converged_s", "w_sensor", "w_gyro", "reload_sensor_on_s",
             "reload_selects_at_once", "reload_weight_change", "reload_error_max"]
     lines += [""] + [f"- {n}" for n in reload_notes]

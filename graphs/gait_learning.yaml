@@ -55,4 +55,10 @@ blocks:
       periods: [4, 5, 6, 8, 9]
       w0: [0.0, 0.0]             # [D] untrained weights (weights_file: a stored map instead)
       learn: true
+      # [D] the error is a 20 s mean, so for its first 20 s on the slope it still holds what the
+      # climb onto the soil cost (every gait pays 4.3-5.4 A there). With the paper's rule that is
+      # credited to the slope sensor on every visit: the stored weight crept 0.11-0.18 per visit
+      # and a fourth visit selected the slow wave (examples/learning_visits.py). Eligibility =
+      # the error's window: a weight learns only from a sensor that was on throughout the mean
+      eligibility: 540
     inputs: {IM: s_IM.y, GR: s_GR.y, e: error.e}

@@ -218,8 +218,10 @@ def test_open_loop_run_from_an_input_file_records_the_joint_targets(tmp_path, ca
 def test_learning_variant_learns_the_slope_weight_only():
     g = Graph.load(shipped_graphs_dir() / "amos_wd06_learning.yaml")
     g.set_param("gait.error.I_d", 0.1)   # 2 A, in the current sensor's units (20 A full scale)
-    ticks = 600
+    ticks = 1200
     rec = g.build().run(ticks, inputs={"IM": np.full(ticks, 0.2), "I": np.full(ticks, 5.0)})
     w, p = rec["gait.learner.w"][:, 0], rec["gait.p"][:, 0]
-    assert w[-1, 0] > 0.3 and w[-1, 1] == 0.0            # ω_IM grows, ω_GR (no gyro signal) not
+    eligibility = g.find_block("gait.learner").params["eligibility"]
+    assert np.all(w[: eligibility, 0] == 0.0)            # the slope sensor not yet on for a whole window
+    assert w[-1, 0] > 0.3 and w[-1, 1] == 0.0            # then ω_IM grows, ω_GR (no gyro signal) not
     assert p[0] == 4 and np.all(np.diff(p) >= 0) and p[-1] > 5   # v walks up the map v -> p

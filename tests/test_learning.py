@@ -127,3 +127,23 @@ def test_learning_is_identical_in_single_and_batched_mode():
         single = slope_task().build(mode="single").run(500, inputs=inputs[i])
         for key in single:
             np.testing.assert_array_equal(single[key][:, 0], batched[key][:, i], err_msg=f"{key}, instance {i}")
+
+
+@pytest.mark.parametrize("batched", [False, True])
+def test_eligibility_credits_the_error_only_to_a_sensor_on_throughout_its_window(batched):
+    """With eligibility N a weight learns from its sensor's minimum over the last N ticks: a
+    sensor that has just come on does not take the blame for an error averaged over the time
+    before it; once it has been on for N ticks it learns as in the paper's rule."""
+    g = Graph()
+    g.inputs["IM"] = InputSpec(dtype="float64")
+    g.add("err", "Constant", {"value": 0.5})
+    g.add("learn", "LearningNeuron", {"sensors": ["IM"], "alpha": 0.1, "eligibility": 4},
+          inputs={"IM": "inputs.IM", "e": "err.y"})
+    g.probe("learn.w")
+    im = np.r_[np.ones(2), np.zeros(3), np.ones(10)]          # on, off, then on for good
+    sim = g.build(batch=2) if batched else g.build()
+    rec = sim.run(len(im), inputs={"IM": np.stack([im, im], axis=-1) if batched else im})
+    w = rec["learn.w"][:, 0, 0]
+    steps = np.diff(w)                 # steps[t]: the update of tick t (recorded at t + 1)
+    # on for 2 ticks: never eligible; on again from tick 5: eligible from its 4th tick, 8, on
+    assert np.all(steps[:8] == 0.0) and np.allclose(steps[8:], 0.1 * 0.5, rtol=1e-12, atol=0)

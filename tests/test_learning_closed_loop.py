@@ -85,11 +85,12 @@ def test_the_stored_slope_weights_select_the_learned_gait_at_once(slope, current
     assert o["learned_period"] == min(I, key=lambda p: abs(I[p] - I_d))
     assert o["reload_selects_at_once"], o                 # the learned gait from the tick the slope is sensed
     assert o["reload_sensor_on_s"] is not None and o["reload_sensor_on_s"] < 60
-    # the 20 s mean of the error still holds the climb onto the soil for the first 20 s on it:
-    # the weight moves a little, and stays inside the learned gait's band of v
+    # without further learning: the climb onto the soil, still in the error's 20 s mean for the
+    # first 20 s on the slope, is not credited to the slope sensor (eligibility), so the stored
+    # weight stays (with the paper's bare rule it moved by 0.12 per visit)
+    assert o["reload_weight_change"] < 0.03 * o["w_sensor"], o
     thresholds, periods = L.learner_map(task)
     band = periods.index(o["learned_period"])
-    assert o["reload_weight_change"] < 0.5 * (thresholds[band] - thresholds[band - 1]), o
     assert thresholds[band - 1] <= res["w2"][0] < thresholds[band], o
 
 
