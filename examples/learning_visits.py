@@ -7,7 +7,8 @@ previous visit stored, learning still on, and stores them again. The paper shows
 20 s mean of the current error still holds the cost of climbing onto the soil for the first
 20 s on the slope, so the slope weight moves a little on every visit.
 
-    python examples/learning_visits.py --visits 6 --out runs/visits
+    python examples/learning_visits.py --visits 5 --out runs/visits
+    python examples/learning_visits.py --set controller.gait.learner.eligibility=0   # the paper's bare rule
 """
 from __future__ import annotations
 
@@ -19,13 +20,14 @@ import numpy as np
 from cpgflow.blocks.learning import save_weights
 from cpgflow.experiments import learning as L
 from cpgflow.experiments.closed_loop import PERIOD
+from cpgflow.runtime.cli import _parse_set
 
 
-def visits(n: int, folder: Path, seed: int = 0) -> list[dict]:
+def visits(n: int, folder: Path, seed: int = 0, extra_sets: tuple = ()) -> list[dict]:
     """``n`` visits: the first learns from ω = 0, each later one loads the previous weights."""
     folder.mkdir(parents=True, exist_ok=True)
     I_d = L.default_current(seed=seed)
-    sets = (("controller.gait.error.I_d", I_d / L.current_scale()),)
+    sets = (("controller.gait.error.I_d", I_d / L.current_scale()), *extra_sets)
     weights = folder / "weights_slope.yaml"
     rows = []
     for visit in range(1, n + 1):
@@ -46,13 +48,15 @@ def visits(n: int, folder: Path, seed: int = 0) -> list[dict]:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--visits", type=int, default=6, help="visits to the slope, the first one learning (default 6)")
+    ap.add_argument("--visits", type=int, default=5, help="visits to the slope, the first one learning (default 5)")
     ap.add_argument("--out", type=Path, default=Path("runs") / "visits", help="folder for the weight file")
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--set", action="append", default=[], metavar="BLOCK.PARAM=VALUE",
+                    help="override a learning closed-loop graph parameter (repeatable)")
     args = ap.parse_args()
     print("| visit | ω_s at the start | ω_s at the end | ω_g | gaits while the slope is sensed |")
     print("|---|---|---|---|---|")
-    for r in visits(args.visits, args.out, args.seed):
+    for r in visits(args.visits, args.out, args.seed, tuple(_parse_set(args.set))):
         print(f"| {r['visit']} | {r['w_start']:.3f} | {r['w_end']:.3f} | {r['w_gyro']:.4f} | "
               f"{', '.join(f'p = {p}' for p in r['periods_on_slope'])} |", flush=True)
 
