@@ -309,7 +309,6 @@ def _pool(workers: int):
             results=True)
 def learning(args: argparse.Namespace) -> int:
     from cpgflow.runtime.cli import _parse_set
-
     from cpgflow.runtime.progress import Progress
 
     from .fig2 import write_csv

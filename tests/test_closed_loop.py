@@ -4,9 +4,6 @@ controller, wired in a loop (graphs/amos_wd06_closed_loop.yaml); the main job an
 Runs are a few simulated seconds each (the closed loop runs about 20x faster than real time).
 """
 import json
-import signal
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -17,6 +14,8 @@ from cpgflow.robots.sensors import CHANNELS
 from cpgflow.runtime import Graph, Recording
 from cpgflow.runtime.cli import main
 from cpgflow.runtime.scheduler import block_order
+
+from conftest import interrupt_cli
 
 
 def run(seconds: float, **kw) -> Recording:
@@ -148,19 +147,8 @@ def test_same_seed_gives_a_bit_identical_recording(main_runs):
 
 def test_interrupted_main_job_keeps_what_it_recorded(tmp_path):
     out = tmp_path / "run"
-    proc = subprocess.Popen([sys.executable, "-m", "cpgflow.runtime.cli", "run", "--seconds", "600",
-                             "--world", "flat", "--out", str(out)], stderr=subprocess.PIPE, text=True,
-                            # a shell that starts this suite in the background ignores SIGINT in its
-                            # children; the run must see Ctrl-C as an interactive user's would
-                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
-    seen = ""
-    while "flat [" not in seen:            # the progress bar: the loop is running
-        ch = proc.stderr.read(1)
-        assert ch, f"main job ended before it ran: {seen}"
-        seen += ch
-    proc.send_signal(signal.SIGINT)
-    _, err = proc.communicate(timeout=60)
-    assert proc.returncode == 130, err
+    code, err = interrupt_cli(["run", "--seconds", "600", "--world", "flat", "--out", str(out)], "flat [")
+    assert code == 130, err
     summary = json.loads((out / "summary.json").read_text())
     assert summary["status"] == "interrupted"
     rec = Recording.load(out / "recording.npz")

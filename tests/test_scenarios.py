@@ -2,19 +2,17 @@
 judge with the default seed and a second one, and the parcours shows at least eight behaviours in
 one run. Each scenario runs 32-150 s of simulated time (2-10 s of wall time); the parcours 540 s."""
 import json
-import signal
-import subprocess
-import sys
 
 import numpy as np
 import pytest
 
 from cpgflow.experiments.closed_loop import PERIOD
-from cpgflow.runtime import Recording
-
 from cpgflow.experiments.parcours import SECONDS, distinct, run_parcours, shown
 from cpgflow.experiments.scenarios import SCENARIOS, episodes
+from cpgflow.runtime import Recording
 from cpgflow.runtime.cli import main
+
+from conftest import interrupt_cli
 
 SEEDS = (0, 1)
 
@@ -83,17 +81,8 @@ def test_scenario_recording_is_written_and_an_interrupted_run_keeps_it(tmp_path)
     assert full[PERIOD].shape[0] == full.ticks
 
     out = tmp_path / "interrupted"
-    proc = subprocess.Popen([sys.executable, "-m", "cpgflow.runtime.cli", "scenario", "rough", "--recording",
-                             "--out", str(out)], stderr=subprocess.PIPE, text=True,
-                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
-    seen = ""
-    while "rough [" not in seen:            # the progress bar: the loop is running
-        ch = proc.stderr.read(1)
-        assert ch, f"the scenario ended before it ran: {seen}"
-        seen += ch
-    proc.send_signal(signal.SIGINT)
-    _, err = proc.communicate(timeout=60)
-    assert proc.returncode == 130, err
+    code, err = interrupt_cli(["scenario", "rough", "--recording", "--out", str(out)], "rough [")
+    assert code == 130, err
     part = Recording.load(out / "rough.npz")
     assert 0 < part.ticks * part.dt < SCENARIOS["rough"].seconds
     assert not (out / "rough.json").exists()      # no verdict for a run that did not finish
