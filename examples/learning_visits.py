@@ -15,8 +15,6 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-import numpy as np
-
 from cpgflow.blocks.learning import save_weights
 from cpgflow.experiments import learning as L
 from cpgflow.experiments.closed_loop import PERIOD
@@ -40,9 +38,8 @@ def visits(n: int, folder: Path, seed: int = 0, extra_sets: tuple = ()) -> list[
         save_weights(weights, sim, L.LEARNER)
         w = sim.state[L.LEARNER]["w"][0]
         on = rec[L.SLOPE.sensor][:, 0] > 0.5
-        steady = on & np.r_[False, on[:-1]] & np.r_[False, False, on[:-2]]   # as learning.outcome
         rows.append({"visit": visit, "w_start": float(w0[0]), "w_end": float(w[0]), "w_gyro": float(w[1]),
-                     "periods_on_slope": sorted({int(p) for p in rec[PERIOD][steady, 0]})})
+                     "periods_on_slope": sorted({int(p) for p in rec[PERIOD][L.steady(on), 0]})})
     return rows
 
 

@@ -12,8 +12,9 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import multiprocessing
 from dataclasses import dataclass
-from typing import Callable
+from typing import Any, Callable, Sequence
 
 MODULES = ("fig2", "closed_loop", "untrapping", "learning", "scenarios", "parcours", "results")
 
@@ -48,3 +49,34 @@ def load_all() -> dict[str, Experiment]:
             if exc.name != f"{__name__}.{mod}":
                 raise
     return REGISTRY
+
+
+def _indexed(job: tuple[int, Callable[[Any], Any], Any]) -> tuple[int, Any]:
+    k, fn, arg = job
+    return k, fn(arg)
+
+
+def run_parallel(fn: Callable[[Any], Any], jobs: Sequence[Any], workers: int = 2, label: str = "",
+                 progress: bool = False) -> list[Any]:
+    """``fn(job)`` for every job, in ``workers`` spawned processes (each opens its own pybullet
+    world) or in this one (``workers`` <= 1); the results in job order, a progress bar over the
+    finished jobs. ``fn`` must be a module-level function (it is pickled)."""
+    from cpgflow.runtime.progress import Progress
+
+    jobs = list(jobs)
+    out: list[Any] = [None] * len(jobs)
+    bar = Progress(len(jobs), label, enabled=progress)
+    try:
+        if workers <= 1:
+            for k, job in enumerate(jobs):
+                out[k] = fn(job)
+                bar.update(k + 1)
+        else:
+            with multiprocessing.get_context("spawn").Pool(workers) as pool:
+                tasks = [(k, fn, job) for k, job in enumerate(jobs)]
+                for n, (k, result) in enumerate(pool.imap_unordered(_indexed, tasks), 1):
+                    out[k] = result
+                    bar.update(n)
+    finally:
+        bar.close()
+    return out

@@ -26,7 +26,6 @@ and ``learning_escape.png``.
 from __future__ import annotations
 
 import argparse
-import multiprocessing
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -37,7 +36,7 @@ import numpy as np
 from cpgflow.runtime import Recording
 from cpgflow.runtime.yamlio import write_atomic
 
-from . import experiment
+from . import experiment, run_parallel
 from .closed_loop import GAIT_NAMES, PERIOD, close_robot, closed_loop_graph, run_gait, ticks_for
 
 LEARNER = "controller.gait.learner"
@@ -203,16 +202,20 @@ def learn_and_reload(job: tuple[Task, Path, tuple, int]) -> dict[str, Any]:
             "weights_file": path.name}
 
 
+def steady(on: np.ndarray) -> np.ndarray:
+    """The ticks whose period follows from the sensor being on: the learner reads the sensor a
+    tick late, and p follows v a tick later, so every sensor-on tick whose two predecessors were
+    on too."""
+    return on & np.r_[False, on[:-1]] & np.r_[False, False, on[:-2]]
+
+
 def outcome(task: Task, rec1: Recording, rec2: Recording, t_c: float | None, w1, w2) -> dict[str, Any]:
     """What the two experiments show: the gait learned, when, the weights, and whether the
     reload selected the learned gait at once, without learning."""
     thresholds, periods = learner_map(task)
     learned = int(periods[int(np.searchsorted(thresholds, w1[0], side="right"))])
     on2 = rec2[task.sensor][:, 0] > 0.5
-    # the learner reads the sensor a tick late, and p follows v a tick later: every sensor-on tick
-    # whose two predecessors were on too
-    steady = on2 & np.r_[False, on2[:-1]] & np.r_[False, False, on2[:-2]]
-    k = np.flatnonzero(steady)
+    k = np.flatnonzero(steady(on2))
     p2 = rec2[PERIOD][:, 0]
     at_once = bool(len(k) and np.all(p2[k] == learned))
     first = float(rec2.t[np.argmax(on2)] * rec2.dt) if on2.any() else None
@@ -301,15 +304,15 @@ def _args(p: argparse.ArgumentParser) -> None:
                    help="override a learning closed-loop graph parameter (repeatable)")
 
 
-def _pool(workers: int):
-    return multiprocessing.get_context("spawn").Pool(max(1, workers))
+def _call(job: tuple[Any, Any]) -> Any:
+    fn, arg = job
+    return fn(arg)
 
 
 @experiment("learning", "the learning neuron on an energy-hungry slope and against a predator (Fig. 4)", _args,
             results=True)
 def learning(args: argparse.Namespace) -> int:
     from cpgflow.runtime.cli import _parse_set
-    from cpgflow.runtime.progress import Progress
 
     from .fig2 import write_csv
 
@@ -325,21 +328,12 @@ def learning(args: argparse.Namespace) -> int:
         jobs_sets["slope"] = (*sets, ("controller.gait.error.I_d", I_d / current_scale()))
     measure = ([(p, args.measure_seconds, s) for p in learner_map(SLOPE)[1] for s in range(args.measure_seeds)]
                if "slope" in args.examples else [])
-    bar = Progress(len(args.examples) + len(measure), "learning (runs)", enabled=not args.quiet)
-    done = [0]
-
-    def tick(_):
-        done[0] += 1
-        bar.update(done[0])
-
-    with _pool(args.workers) as pool:
-        learn = [pool.apply_async(learn_and_reload, ((TASKS[n], out, jobs_sets[n], args.seed),), callback=tick)
-                 for n in args.examples]
-        currents = [pool.apply_async(slope_current, (job,), callback=tick) for job in measure]
-        if measure:
-            slope_rows = average_runs([r.get() for r in currents])
-        results = [r.get() for r in learn]
-    bar.close()
+    jobs = ([(learn_and_reload, (TASKS[n], out, jobs_sets[n], args.seed)) for n in args.examples]
+            + [(slope_current, job) for job in measure])     # the long learning runs first
+    done = run_parallel(_call, jobs, args.workers, "learning (runs)", not args.quiet)
+    results, currents = done[:len(args.examples)], done[len(args.examples):]
+    if currents:
+        slope_rows = average_runs(currents)
 
     lines, rows = [], []
     if slope_rows:

@@ -11,7 +11,6 @@ experiments. Figures go to ``results/`` next to the page.
 from __future__ import annotations
 
 import argparse
-import multiprocessing
 import re
 import time
 from pathlib import Path
@@ -19,7 +18,7 @@ from typing import Any
 
 from cpgflow.runtime.yamlio import write_atomic
 
-from . import REGISTRY, experiment
+from . import REGISTRY, experiment, run_parallel
 
 FIGURES = "results"
 
@@ -48,21 +47,8 @@ def _scenario_job(job: tuple[str, int, str | None]) -> dict[str, Any]:
 
 def run_scenarios(names: list[str], seeds: list[int], fig_dir: Path, workers: int,
                   progress: bool = False) -> dict[tuple[str, int], dict]:
-    from cpgflow.runtime.progress import Progress
-
     jobs = [(n, s, str(fig_dir / f"{n}.png") if s == seeds[0] else None) for n in names for s in seeds]
-    bar = Progress(len(jobs), "scenarios", enabled=progress)
-    verdicts = []
-    if workers > 1:
-        with multiprocessing.get_context("spawn").Pool(workers) as pool:
-            for v in pool.imap(_scenario_job, jobs, chunksize=1):
-                verdicts.append(v)
-                bar.update(len(verdicts))
-    else:
-        for j in jobs:
-            verdicts.append(_scenario_job(j))
-            bar.update(len(verdicts))
-    bar.close()
+    verdicts = run_parallel(_scenario_job, jobs, workers, "scenarios", progress)
     return {(j[0], j[1]): v for j, v in zip(jobs, verdicts)}
 
 

@@ -32,7 +32,6 @@ from __future__ import annotations
 
 import argparse
 import math
-import multiprocessing
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -42,7 +41,7 @@ import numpy as np
 
 from cpgflow.runtime.yamlio import write_atomic
 
-from . import experiment
+from . import experiment, run_parallel
 from .closed_loop import LEGS, PERIOD, POSE, close_robot, closed_loop_graph, contacts, footfall_axes, ticks_for
 
 WORLD = "trap"
@@ -145,24 +144,9 @@ def run_trials(conditions: Sequence[str | int], seeds: Sequence[int], seconds: f
                workers: int = 2, sets: Sequence[tuple[str, Any]] = (), progress: bool = False,
                world: str = WORLD) -> list[dict[str, Any]]:
     """Every condition for every seed, in ``workers`` processes; rows in (condition, seed) order."""
-    from cpgflow.runtime.progress import Progress
-
     worlds = {s: str(trap_world(s, folder, world)) for s in seeds}
     jobs = [(c, s, seconds, worlds[s], tuple(sets)) for c in conditions for s in seeds]
-    bar = Progress(len(jobs), "untrapping", enabled=progress)
-    rows = []
-    if workers <= 1:
-        for k, job in enumerate(jobs):
-            rows.append(run_trial(job))
-            bar.update(k + 1)
-    else:
-        with multiprocessing.get_context("spawn").Pool(workers) as pool:
-            for row in pool.imap_unordered(run_trial, jobs):
-                rows.append(row)
-                bar.update(len(rows))
-    bar.close()
-    order = {str(c): k for k, c in enumerate(conditions)}
-    return sorted(rows, key=lambda r: (order[r["condition"]], r["seed"]))
+    return run_parallel(run_trial, jobs, workers, "untrapping", progress)
 
 
 # ----- the table and the figure -----------------------------------------------------------------

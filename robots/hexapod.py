@@ -22,8 +22,8 @@ from __future__ import annotations
 
 import math
 import os
-import tempfile
 import sys
+import tempfile
 import time
 from typing import Iterator
 

@@ -35,16 +35,16 @@ def currents():
     current on the slope (shorter runs than the experiment's: ~50 s on the slope per gait)."""
     I_d = L.default_current()
     rows = {p: L.slope_current((p, 90.0, 0)) for p in L.learner_map(L.SLOPE)[1]}
-    return I_d, {p: r["mean_current_A"] for p, r in rows.items()}
+    I = {p: r["mean_current_A"] for p, r in rows.items()}
+    return I_d, I, min(I, key=lambda p: abs(I[p] - I_d))     # ..., the gait closest to I_d
 
 
 def test_the_slope_is_energy_hungry_and_one_gait_climbs_it_at_the_default_current(currents):
     """What makes learning stop at one gait: every gait before it in the map v -> p costs more
     than I_d + Θ on the slope, and it costs less than I_d + Θ."""
-    I_d, I = currents
+    I_d, I, best = currents
     theta = 0.01 * L.current_scale()
     assert 3.0 < I_d < 4.5, I_d
-    best = min(I, key=lambda p: abs(I[p] - I_d))
     assert abs(I[best] - I_d) < theta, (I_d, I)
     order = L.learner_map(L.SLOPE)[1]
     assert all(I[p] > I_d + theta for p in order[: order.index(best)]), (I_d, I)
@@ -54,7 +54,7 @@ def test_the_slope_is_energy_hungry_and_one_gait_climbs_it_at_the_default_curren
 @pytest.fixture(scope="module")
 def slope(tmp_path_factory, currents):
     """Experiment 1 from ω_IM = 0.45 (p = 6), then experiment 2 from the saved weights."""
-    I_d, _ = currents
+    I_d, _, _ = currents
     task = dataclasses.replace(L.SLOPE, max_seconds=260.0, settle=20.0, after=0.0, reload_seconds=65.0)
     sets = (("controller.gait.error.I_d", I_d / L.current_scale()),
             (f"{L.LEARNER}.w0", [0.45, 0.0]))
@@ -64,8 +64,7 @@ def slope(tmp_path_factory, currents):
 
 def test_on_the_slope_only_the_slope_weight_grows_until_the_error_is_zero(slope, currents):
     task, res = slope
-    I_d, I = currents
-    best = min(I, key=lambda p: abs(I[p] - I_d))        # the gait closest to I_d, measured above
+    _, _, best = currents                                # the gait closest to I_d, measured
     rec, w = res["rec1"], res["rec1"][L.W][:, 0]
     assert res["t_converged"] is not None, "learning did not converge"
     assert w[-1, 0] > 0.6 > 0.45 and np.all(np.diff(w[:, 0]) >= -1e-3)   # the slope weight grew ...
@@ -80,9 +79,9 @@ def test_on_the_slope_only_the_slope_weight_grows_until_the_error_is_zero(slope,
 
 def test_the_stored_slope_weights_select_the_learned_gait_at_once(slope, currents):
     task, res = slope
-    I_d, I = currents
+    _, _, best = currents
     o = L.outcome(task, res["rec1"], res["rec2"], res["t_converged"], res["w1"], res["w2"])
-    assert o["learned_period"] == min(I, key=lambda p: abs(I[p] - I_d))
+    assert o["learned_period"] == best
     assert o["reload_selects_at_once"], o                 # the learned gait from the tick the slope is sensed
     assert o["reload_sensor_on_s"] is not None and o["reload_sensor_on_s"] < 60
     # without further learning: the climb onto the soil, still in the error's 20 s mean for the
