@@ -179,7 +179,7 @@ def test_so2_oscillator_replaces_the_chaotic_cpg_and_oscillates():
 
 def test_swap_example_writes_its_plot(tmp_path):
     import importlib.util
-    path = Path(__file__).resolve().parent.parent / "examples" / "swap_cpg.py"
+    path = Path(__file__).resolve().parents[2] / "examples" / "swap_cpg.py"
     spec = importlib.util.spec_from_file_location("swap_cpg", path)
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
