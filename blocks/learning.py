@@ -16,7 +16,8 @@ from pydantic import BaseModel, Field, field_validator, model_validator
 
 from cpgflow.runtime import Block, In, Out, State, register
 from cpgflow.runtime.errors import ParameterError
-from cpgflow.runtime.yamlio import dump_yaml, load_yaml, write_atomic
+from cpgflow.runtime.files import write_atomic
+from cpgflow.runtime.yamlio import dump_yaml, load_yaml
 
 from .motor import ring_slot
 

@@ -18,7 +18,7 @@ from pathlib import Path
 from cpgflow.blocks.learning import save_weights
 from cpgflow.experiments import learning as L
 from cpgflow.experiments.closed_loop import PERIOD
-from cpgflow.runtime.cli import _parse_set
+from cpgflow.runtime import parse_set
 
 
 def visits(n: int, folder: Path, seed: int = 0, extra_sets: tuple = ()) -> list[dict]:
@@ -53,7 +53,7 @@ def main() -> None:
     args = ap.parse_args()
     print("| visit | ω_s at the start | ω_s at the end | ω_g | gaits while the slope is sensed |")
     print("|---|---|---|---|---|")
-    for r in visits(args.visits, args.out, args.seed, tuple(_parse_set(args.set))):
+    for r in visits(args.visits, args.out, args.seed, tuple(parse_set(args.set))):
         print(f"| {r['visit']} | {r['w_start']:.3f} | {r['w_end']:.3f} | {r['w_gyro']:.4f} | "
               f"{', '.join(f'p = {p}' for p in r['periods_on_slope'])} |", flush=True)
 

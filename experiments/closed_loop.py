@@ -52,7 +52,7 @@ import numpy as np
 
 from cpgflow.runtime import Graph, Recording
 from cpgflow.runtime.errors import RunError
-from cpgflow.runtime.yamlio import write_atomic
+from cpgflow.runtime.files import write_atomic
 
 from . import experiment
 
@@ -384,13 +384,13 @@ def run_gait(period: int, seconds: float, warmup: float, world: str = "flat", se
 
 @experiment("gaits", "forced gaits on flat ground: speeds and footfall diagrams (Fig. 3A)", _args_gaits)
 def gaits(args: argparse.Namespace) -> int:
-    from cpgflow.runtime.cli import _parse_set
+    from cpgflow.runtime import parse_set
     from cpgflow.runtime.progress import Progress
 
-    from .fig2 import write_csv
+    from cpgflow.runtime.files import write_csv
 
     start = time.perf_counter()
-    sets = _parse_set(args.set)
+    sets = parse_set(args.set)
     bar = Progress(len(args.periods), "gaits", enabled=not args.quiet)
     rows, recs = [], {}
     for k, p in enumerate(args.periods):

@@ -10,8 +10,6 @@ batched execution, one batch instance per run.
 from __future__ import annotations
 
 import argparse
-import csv
-import io
 import time
 from pathlib import Path
 
@@ -20,7 +18,7 @@ import numpy as np
 from cpgflow.runtime import Graph
 from cpgflow.runtime.model import InputSpec
 from cpgflow.runtime.progress import Progress
-from cpgflow.runtime.yamlio import write_atomic
+from cpgflow.runtime.files import write_csv
 
 from . import experiment
 
@@ -98,15 +96,6 @@ def correctly_controlled(x1: np.ndarray, x2: np.ndarray, p: np.ndarray, window: 
 
 
 # ----- output -------------------------------------------------------------------------------------
-def write_csv(path: Path, header: list[str], rows) -> None:
-    """A CSV table, written atomically."""
-    buf = io.StringIO(newline="")
-    w = csv.writer(buf)
-    w.writerow(header)
-    w.writerows(rows)
-    write_atomic(path, buf.getvalue())
-
-
 def _pyplot():
     import matplotlib
     matplotlib.use("Agg")

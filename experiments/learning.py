@@ -34,7 +34,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from cpgflow.runtime import Recording
-from cpgflow.runtime.yamlio import write_atomic
+from cpgflow.runtime.files import write_atomic
 
 from . import experiment, run_parallel
 from .closed_loop import GAIT_NAMES, PERIOD, close_robot, closed_loop_graph, run_gait, ticks_for
@@ -312,14 +312,14 @@ def _call(job: tuple[Any, Any]) -> Any:
 @experiment("learning", "the learning neuron on an energy-hungry slope and against a predator (Fig. 4)", _args,
             results=True)
 def learning(args: argparse.Namespace) -> int:
-    from cpgflow.runtime.cli import _parse_set
+    from cpgflow.runtime import parse_set
 
-    from .fig2 import write_csv
+    from cpgflow.runtime.files import write_csv
 
     start = time.perf_counter()
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    sets = _parse_set(args.set)
+    sets = parse_set(args.set)
     I_d = None
     slope_rows: list[dict[str, Any]] = []
     jobs_sets = {n: tuple(sets) for n in args.examples}

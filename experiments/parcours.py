@@ -23,7 +23,7 @@ from pathlib import Path
 from typing import Any
 
 from cpgflow.runtime import Recording
-from cpgflow.runtime.yamlio import write_atomic
+from cpgflow.runtime.files import write_atomic
 
 from . import experiment
 from .closed_loop import LEGS, _pyplot, close_robot, closed_loop_graph, ticks_for, world_of, write_run
@@ -95,7 +95,7 @@ def write_parcours(out: Path, rec: Recording, world, seed: int) -> dict[str, Any
     out.mkdir(parents=True, exist_ok=True)
     eps = shown(rec)
     x = rec["robot.pose"][:, 0, 0]
-    from .fig2 import write_csv
+    from cpgflow.runtime.files import write_csv
     write_csv(out / "behaviours.csv", ["behaviour", "start_s", "end_s", "x_m"],
               [[b, round(t0, 2), round(t1, 2), round(float(x[int(t0 / rec.dt)]), 3)] for b, t0, t1 in eps])
     kinds = distinct(eps)

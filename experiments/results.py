@@ -16,7 +16,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from cpgflow.runtime.yamlio import write_atomic
+from cpgflow.runtime.files import write_atomic
 
 from . import REGISTRY, experiment, run_parallel
 

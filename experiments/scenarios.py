@@ -717,11 +717,11 @@ def main(args: argparse.Namespace) -> int:
         for sc in SCENARIOS.values():
             print(f"{sc.name:{width}s}  {sc.row}: {sc.expect} ({sc.world}, {sc.seconds:g} s)")
         return 0
-    from cpgflow.runtime.cli import _parse_set
-    from cpgflow.runtime.yamlio import write_atomic
+    from cpgflow.runtime import parse_set
+    from cpgflow.runtime.files import write_atomic
     args.out.mkdir(parents=True, exist_ok=True)      # before the run: a bad --out fails at once
     stem = f"{args.name}" if args.seed == 0 else f"{args.name}_seed{args.seed}"
-    sets = [*_parse_set(args.set), *((("robot.gui", True),) if args.gui else ())]
+    sets = [*parse_set(args.set), *((("robot.gui", True),) if args.gui else ())]
     npz = args.out / f"{stem}.npz" if args.recording else None
     run = run_scenario(args.name, args.seed, sets, progress=not args.quiet, keep_partial=npz)
     if npz is not None:

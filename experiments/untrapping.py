@@ -39,7 +39,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from cpgflow.runtime.yamlio import write_atomic
+from cpgflow.runtime.files import write_atomic
 
 from . import experiment, run_parallel
 from .closed_loop import LEGS, PERIOD, POSE, close_robot, closed_loop_graph, contacts, footfall_axes, ticks_for
@@ -286,16 +286,16 @@ def _args(p: argparse.ArgumentParser) -> None:
 @experiment("untrapping", "a leg caught in a hole: chaos frees it, periodic gaits do not (Fig. 3D, E)", _args,
             results=True)
 def untrapping(args: argparse.Namespace) -> int:
-    from cpgflow.runtime.cli import _parse_set
+    from cpgflow.runtime import parse_set
 
-    from .fig2 import write_csv
+    from cpgflow.runtime.files import write_csv
 
     start = time.perf_counter()
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     conditions = [CHAOS, *args.periods]
     rows = run_trials(conditions, range(1, args.seeds + 1), args.seconds, out / "worlds", args.workers,
-                      _parse_set(args.set), progress=not args.quiet, world=args.world)
+                      parse_set(args.set), progress=not args.quiet, world=args.world)
     keys = ["condition", "seed", "escaped", "t_escape_s", "t_leg_freed_s", "chaos_s", "max_distance_m"]
     write_csv(out / "untrapping.csv", keys, [["" if r[k] is None else r[k] for k in keys] for r in rows])
     summary = table(rows)

@@ -5,7 +5,8 @@ from .graph import Graph
 from .recording import Recording
 from .registry import register, registered, resolve
 from .scheduler import Simulator
+from .sets import apply_sets, parse_set
 
 __all__ = ["Block", "In", "Out", "Port", "State", "NoParams", "PerInstanceFloat", "Graph",
            "Simulator", "Recording", "register", "registered", "resolve", "CpgflowError",
-           "GraphError", "ParameterError", "RunError"]
+           "GraphError", "ParameterError", "RunError", "parse_set", "apply_sets"]

@@ -13,33 +13,15 @@ from pathlib import Path
 from typing import Any, Sequence
 
 import numpy as np
-import yaml
-
 from .errors import CpgflowError, RunError
 from .graph import Graph
+from .sets import apply_sets, parse_set
 
 EXIT_BAD_INPUT = 2
 
 
-def _parse_set(items: Sequence[str]) -> list[tuple[str, Any]]:
-    out = []
-    for item in items:
-        target, eq, raw = item.partition("=")
-        if not eq or "." not in target:
-            raise CpgflowError(f"--set {item!r}: expected block.param=value")
-        try:
-            value = yaml.safe_load(raw)
-        except yaml.YAMLError:
-            value = raw
-        out.append((target.strip(), value))
-    return out
-
-
 def load_graph(path: str, sets: Sequence[str] = ()) -> Graph:
-    graph = Graph.load(path)
-    for target, value in _parse_set(sets):
-        graph.set_param(target, value)
-    return graph
+    return apply_sets(Graph.load(path), parse_set(sets))
 
 
 # ----- subcommands ------------------------------------------------------------------------------
@@ -104,7 +86,7 @@ def main_job(args) -> int:
     """`cpgflow run` without a graph: the project's main job, the closed-loop AMOS-WD06 walking
     its world headless into a run folder (``cpgflow.experiments.closed_loop``)."""
     from cpgflow.experiments import closed_loop
-    return closed_loop.main_job(args, sets=_parse_set(args.set))
+    return closed_loop.main_job(args, sets=parse_set(args.set))
 
 
 def cmd_schema(args) -> int:

@@ -23,7 +23,7 @@ import networkx as nx
 import numpy as np
 
 from .errors import GraphError
-from .yamlio import write_atomic
+from .files import write_atomic
 
 SUFFIXES = (".svg", ".png", ".dot", ".mmd")
 ENGINES = ("auto", "graphviz", "builtin")

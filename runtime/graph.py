@@ -18,7 +18,8 @@ from .block import Block
 from .errors import GraphError, Location
 from .model import NAME_PATTERN, RESERVED, GraphSpec, InputSpec
 from .registry import resolve, type_path
-from .yamlio import Positions, dump_yaml, load_yaml, load_yaml_file, write_atomic
+from .files import write_atomic
+from .yamlio import Positions, dump_yaml, load_yaml, load_yaml_file
 
 SHIPPED_GRAPHS = Path(__file__).resolve().parent.parent / "graphs"
 

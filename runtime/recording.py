@@ -12,7 +12,7 @@ from typing import Iterator, Mapping
 import numpy as np
 
 from .errors import RunError
-from .yamlio import write_atomic
+from .files import write_atomic
 
 _META = ("t", "time", "dt")
 
