@@ -1,10 +1,14 @@
 """Wiring diagrams: every format is written and readable, delays and subgraphs show, layouts hold."""
+import ast
 import shutil
 import xml.etree.ElementTree as ET
+from pathlib import Path
 
 import matplotlib.image
+import networkx as nx
 import pytest
 
+import cpgflow.runtime.draw
 from cpgflow.runtime import Graph, GraphError
 from cpgflow.runtime.draw import DELAY_MARK, draw, to_svg
 
@@ -235,3 +239,30 @@ def test_a_controller_sized_graph_is_laid_out_cleanly(tmp_path):
     check_layout(g, to_svg(g, engine="builtin"))
     png = draw(g, tmp_path / "controller.png", engine="builtin")
     assert matplotlib.image.imread(png).shape[1] > 1000
+
+
+def test_the_drawing_imports_neither_graph_nor_scheduler_and_no_module_circles():
+    """The drawing takes a Graph and calls its validate(): graph.py imports the drawing (lazily),
+    so the drawing importing graph or scheduler back would close a circle."""
+    folder = Path(cpgflow.runtime.draw.__file__).parent
+    siblings: nx.DiGraph = nx.DiGraph()
+    for file in sorted(folder.glob("*.py")):
+        module = file.stem
+        siblings.add_node(module)
+        tree = ast.parse(file.read_text(encoding="utf-8"))
+        typing_only = {id(n) for node in ast.walk(tree) if isinstance(node, ast.If)
+                       and ast.unparse(node.test) == "TYPE_CHECKING" for n in ast.walk(node)}
+        for node in ast.walk(tree):
+            if id(node) in typing_only or not isinstance(node, (ast.Import, ast.ImportFrom)):
+                continue
+            line = f"{file.name}: {ast.unparse(node)}"
+            if isinstance(node, ast.Import):
+                assert not any(a.name.startswith("cpgflow") for a in node.names), line
+                continue
+            assert node.level > 0 or not (node.module or "").startswith("cpgflow"), line
+            used = [node.module.split(".")[0]] if node.module else [a.name for a in node.names]
+            if node.level == 2:
+                assert not {"graph", "scheduler"} & set(used), line
+            elif node.level == 1:
+                siblings.add_edges_from((module, u) for u in used)
+    assert nx.is_directed_acyclic_graph(siblings), list(nx.simple_cycles(siblings))

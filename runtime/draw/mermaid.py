@@ -1,0 +1,48 @@
+"""Mermaid: the diagram as a flowchart for Markdown pages. Mermaid has no ports, so each wire is
+labelled 'out→in'."""
+from __future__ import annotations
+
+from .model import Diagram
+from .style import DELAY_MARK, STATEFUL, colours
+
+
+def source(d: Diagram) -> str:
+    """A Mermaid flowchart, left to right, subgraphs as nested subgraphs."""
+    kids, members = d.tree(), d.members()
+    ids = {b: f"n{i}" for i, b in enumerate(d.boxes)}
+    sub_ids = {c: f"c{i}" for i, c in enumerate(d.clusters)}
+    out = ["flowchart LR", f"  %% {_m(d.title)}"]
+
+    def emit(prefix: str, indent: str) -> None:
+        for box in members[prefix]:
+            cls = box.kind or "block"
+            if box.terminal:
+                out.append(f'{indent}{ids[box.id]}(["{_m(box.title)}"]):::{cls}')
+                continue
+            text = f"<b>{_m(box.title)}</b><br/>{_m(box.subtitle)}"
+            shape = '("{}")' if box.kind in STATEFUL else '["{}"]'
+            out.append(f"{indent}{ids[box.id]}{shape.format(text)}:::{cls}")
+        for sub in kids[prefix]:
+            out.append(f'{indent}subgraph {sub_ids[sub]}["{_m(d.clusters[sub])}"]')
+            out.append(f"{indent}  direction LR")
+            emit(sub, indent + "  ")
+            out.append(f"{indent}end")
+
+    emit("", "  ")
+    for w in d.wires:
+        a, b = d.boxes[w.src], d.boxes[w.dst]
+        ports = "→".join(p for p in (a.outs[w.src_port].label, b.ins[w.dst_port].label) if p)
+        if w.delay:
+            ports = f"{DELAY_MARK} {ports}".strip()
+        arrow = "-.->" if w.delay else "-->"
+        label = f'|"{_m(ports)}"|' if ports else ""
+        out.append(f"  {ids[w.src]} {arrow}{label} {ids[w.dst]}")
+    for kind in dict.fromkeys(b.kind for b in d.boxes.values()):
+        fill, stroke = colours(kind)
+        out.append(f"  classDef {kind or 'block'} fill:{fill},stroke:{stroke}")
+    return "\n".join(out) + "\n"
+
+
+def _m(text: str) -> str:
+    """Text in a quoted Mermaid label: its quote, entity and markup characters as entity codes."""
+    return "".join(f"#{ord(c)};" if c in '"#&<>' else c for c in " ".join(text.splitlines()))
