@@ -4,7 +4,7 @@ from .errors import CpgflowError, GraphError, ParameterError, RunError
 from .graph import Graph
 from .recording import Recording
 from .registry import register, registered, resolve
-from .scheduler import Simulator
+from .simulator import Simulator
 from .sets import apply_sets, parse_set
 
 __all__ = ["Block", "In", "Out", "Port", "State", "NoParams", "PerInstanceFloat", "Graph",

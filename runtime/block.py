@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import inspect
 from dataclasses import dataclass
-from typing import Annotated, Any, Callable, ClassVar
+from typing import Annotated, Any, Callable, ClassVar, Protocol
 
 import numpy as np
 from pydantic import BaseModel, BeforeValidator, ConfigDict, ValidationError
@@ -86,6 +86,27 @@ class State:
     dtype: str = "float64"
     shape: tuple[int, ...] = ()
     doc: str = ""
+
+
+class Resource(Protocol):
+    """What a block keeps outside the simulator's arrays (a robot's physics worlds), opened by
+    :meth:`Block.open_resource` once per simulator.
+
+    The simulator owns it: ``checkpoint()`` stores its ``snapshot()``, ``restore()`` and
+    ``reset()`` give it back to ``restore``, ``clone()`` opens a second one and restores the
+    first one's snapshot into it (so a snapshot must restore into any resource opened by a block
+    of the same type and parameters), and closing the simulator closes it.
+    """
+
+    def snapshot(self) -> Any: ...
+
+    def restore(self, snapshot: Any) -> None: ...
+
+    def close(self) -> None: ...
+
+
+#: the argument name by which ``initial_state``, ``output`` and ``update`` receive the block's resource
+RESOURCE_ARG = "resource"
 
 
 class NoParams(BaseModel):
@@ -189,6 +210,18 @@ class Block:
     def computed_outputs(self) -> tuple[Port, ...]:
         return tuple(p for p in self.output_ports() if p.state is None)
 
+    def tick_seconds(self) -> float | None:
+        """The seconds per tick this block demands of its graph's base clock (a robot's control
+        step), or None (the default) for a block that runs at any tick length. A graph's ``dt``
+        is derived from it, and a graph file that gives another ``dt`` is an error."""
+        return None
+
+    def open_resource(self) -> Resource | None:
+        """Open what this block keeps outside the simulator's arrays, for one simulator (see
+        :class:`Resource`); the default: nothing. A block with a resource receives it as the
+        argument named ``resource`` of ``initial_state``, ``output`` and ``update``."""
+        return None
+
     # ----- behaviour ---------------------------------------------------------------------------
     def output(self, *args):  # pragma: no cover - overridden
         raise NotImplementedError
@@ -269,11 +302,13 @@ def call_plan(fn: Callable, ports: list[str], states: list[str], what: str) -> l
             plan.extend(("in", p) for p in ports if p not in taken)
         elif name in states:
             plan.append(("state", name))
+        elif name == RESOURCE_ARG:
+            plan.append(("resource", name))
         elif name in ports:
             plan.append(("in", name))
         elif prm.default is not prm.empty:
             continue
         else:
-            raise TypeError(f"{what}: argument '{name}' is neither an input port ({ports}) "
-                            f"nor a state ({states})")
+            raise TypeError(f"{what}: argument '{name}' is neither an input port ({ports}), "
+                            f"a state ({states}) nor '{RESOURCE_ARG}'")
     return plan

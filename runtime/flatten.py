@@ -6,14 +6,18 @@ Subgraph members get dotted names ('post.hyst'); their ports are probed as 'post
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from .block import Block, Port
 from .errors import CpgflowError, ErrorList, GraphError, Location, ParameterError
-from .graph import Graph, Node, parse_ref
+from .nodes import ALL, Node, parse_ref
+
+if TYPE_CHECKING:
+    from .graph import Graph
 
 
 @dataclass(frozen=True)
@@ -54,6 +58,7 @@ class FlatGraph:
     probes: dict[str, Source]
     clusters: dict[str, str]  # prefix -> label
     top: Any = None  # the top-level scope, for resolving dotted references later
+    dt: float | None = None  # seconds per tick: the graph's, or the one its blocks demand
 
     def port_of(self, src: Source) -> Port:
         if src.kind == "block":
@@ -146,6 +151,7 @@ def flatten(graph: Graph) -> FlatGraph:
     top = _Scope(graph, "", None, None, flat, errors)
     flat.top = top
     _instantiate(top, {}, errors)
+    flat.dt = _tick_seconds(graph, flat, errors)
     _infer_top_inputs(top, flat)
     _wire(top, errors)
     if not errors:
@@ -193,6 +199,26 @@ def _instantiate(scope: _Scope, overrides: dict[str, tuple[Any, Location | None]
         fb.in_ports = {p.name: p for p in block.input_ports()}
         fb.out_ports = {p.name: p for p in block.output_ports()}
         scope.flat.blocks[fb.name] = fb
+
+
+def _tick_seconds(graph: "Graph", flat: FlatGraph, errors: list) -> float | None:
+    """The graph's seconds per tick: derived from the blocks that demand one (a robot's control
+    step), checked against the graph's own ``dt`` if it gives one."""
+    dt, by = graph.dt, None
+    where = graph.pos.at(("dt",)) if graph.pos and graph.dt is not None else None
+    for name, fb in flat.blocks.items():
+        want = fb.block.tick_seconds()
+        if want is None:
+            continue
+        if dt is None:
+            dt, by = want, name
+        elif not math.isclose(want, dt, rel_tol=1e-9, abs_tol=0.0):
+            given = f"block '{by}' demands {dt!r} s" if by else f"dt is {dt!r} s"
+            errors.append(GraphError(
+                f"{given} per tick, but {fb.block.type_name} block '{name}' runs at {want!r} s per "
+                f"tick; {'drop dt: it is derived from the block' if by is None else 'make them agree'}",
+                where or fb.node.where()))
+    return dt
 
 
 def _bad_param(exc: ParameterError, params: dict[str, Any]) -> str | None:

@@ -1,77 +1,28 @@
 """The graph a user builds: blocks, subgraphs, connections, exposed ports, probes.
 
 A :class:`Graph` is a model, not a simulator (after Nengo): editing it is cheap and checked,
-``build()`` compiles it into a :class:`~cpgflow.runtime.scheduler.Simulator`. It round-trips with
+``build()`` compiles it into a :class:`~cpgflow.runtime.simulator.Simulator`. It round-trips with
 YAML: ``Graph.load(path).save(path2)`` writes the same graph back.
 """
 from __future__ import annotations
 
 import copy
 import re
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from pydantic import ValidationError
 
 from .block import Block
+from .nodes import ALL, Node, parse_ref, source_block
 from .errors import GraphError, Location
-from .model import NAME_PATTERN, RESERVED, GraphSpec, InputSpec
+from .fileformat import NAME_PATTERN, RESERVED, GraphSpec, InputSpec
+from .plugins import find_graph, is_shipped
 from .registry import resolve, type_path
+from .simulator import Simulator
 from .files import write_atomic
+from .flatten import FlatGraph, flatten
 from .yamlio import Positions, dump_yaml, load_yaml, load_yaml_file
-
-SHIPPED_GRAPHS = Path(__file__).resolve().parent.parent / "graphs"
-
-
-def shipped_graphs_dir() -> Path:
-    """Where the graph files installed with cpgflow live (found from any working directory)."""
-    import cpgflow.graphs
-    return Path(next(iter(cpgflow.graphs.__path__)))
-
-
-@dataclass
-class Node:
-    """A block of a graph: a leaf block type with params, or a subgraph with overrides."""
-
-    name: str
-    type: str | None = None
-    params: dict[str, Any] = field(default_factory=dict)
-    inputs: dict[str, str] = field(default_factory=dict)
-    rate: int | None = None  # None: the block type's own rate
-    doc: str | None = None
-    graph: "Graph | None" = None
-    graph_file: str | None = None
-    pos: Positions | None = None
-    path: tuple = ()
-    cls: type[Block] | None = None  # set when added in code (the class may not be importable)
-
-    @property
-    def is_subgraph(self) -> bool:
-        return self.graph is not None
-
-    def where(self, *sub: Any, key: bool = False) -> Location | None:
-        """Location of this node's entry (or a field of it) in its graph file."""
-        if self.pos is None:
-            return None
-        return self.pos.at(self.path + sub, key=key)
-
-    def block_class(self) -> type[Block]:
-        if self.cls is not None:
-            return self.cls
-        try:
-            return resolve(self.type)
-        except GraphError as exc:
-            raise GraphError(exc.message, self.where("type")) from None
-
-
-def parse_ref(ref: str) -> tuple[str, str]:
-    """'a.b.port' -> ('a.b', 'port')."""
-    head, _, port = ref.rpartition(".")
-    if not head:
-        raise GraphError(f"'{ref}' is not a 'block.port' reference")
-    return head, port
-
 
 class Graph:
     """A block diagram. Build it in code or load it from YAML; ``build()`` to run it."""
@@ -92,8 +43,8 @@ class Graph:
     def load(cls, path: str | Path) -> "Graph":
         """Load a graph file; a bare name like ``amos_wd06.yaml`` also finds the shipped graphs."""
         p = Path(path)
-        if not p.exists() and not p.is_absolute() and (shipped_graphs_dir() / p).exists():
-            p = shipped_graphs_dir() / p
+        if not p.exists() and not p.is_absolute():
+            p = find_graph(p) or p
         data, pos = load_yaml_file(p)
         return cls.from_data(data, pos, p)
 
@@ -197,7 +148,7 @@ class Graph:
         del self.nodes[name]
         for node in self.nodes.values():
             for port, ref in list(node.inputs.items()):
-                if parse_ref(ref)[0] == name:
+                if source_block(port, ref) == name:
                     del node.inputs[port]
         self.outputs = {k: v for k, v in self.outputs.items() if parse_ref(v)[0] != name}
         self.probes = [p for p in self.probes if not p.startswith(name + ".")]
@@ -296,7 +247,7 @@ class Graph:
     def _consumers(self, name: str):
         for node in self.nodes.values():
             for port, ref in node.inputs.items():
-                if parse_ref(ref)[0] == name:
+                if port != ALL and parse_ref(ref)[0] == name:
                     yield node.name, port, ref
 
     @property
@@ -355,8 +306,7 @@ class Graph:
             for node in self.nodes.values():
                 if node.is_subgraph and node.graph.source is not None:
                     src = Path(node.graph.source).resolve()
-                    shipped = shipped_graphs_dir() / (node.graph_file or "")
-                    if node.graph_file and shipped.resolve() == src and \
+                    if node.graph_file and is_shipped(src, node.graph_file) and \
                             not (path.parent / node.graph_file).exists():
                         continue  # a shipped graph: its bare name is found from anywhere
                     node.graph_file = _relpath(src, path.parent)
@@ -364,14 +314,14 @@ class Graph:
         self.source = path
 
     # ----- running ----------------------------------------------------------------------------
-    def validate(self):
-        """Check the whole graph (types, ports, loops); return the flat graph the scheduler runs."""
-        from .flatten import flatten
+    def validate(self) -> FlatGraph:
+        """Check the whole graph (types, ports, parameters); return its flat form."""
         return flatten(self)
 
-    def build(self, batch: int = 1, seed: int = 0, mode: str | None = None, probes: list[str] | None = None):
-        """Compile into a simulator running ``batch`` independent instances."""
-        from .scheduler import Simulator
+    def build(self, batch: int = 1, seed: int = 0, mode: str | None = None,
+              probes: list[str] | None = None) -> Simulator:
+        """Compile into a simulator running ``batch`` independent instances. The simulator runs
+        its own copy of this graph: editing either afterwards does not change the other."""
         return Simulator(self, batch=batch, seed=seed, mode=mode, probes=probes)
 
     def draw(self, path: str | Path) -> Path:
@@ -438,8 +388,8 @@ def _check_name(name: Any, where: Location | None, what: str) -> None:
 
 def _load_graph_file(file: str, including: Path, where: Location | None, stack: tuple) -> Graph:
     """A subgraph or base graph named in ``including``: next to it, else among the shipped graphs."""
-    for cand in (including.parent / file, shipped_graphs_dir() / file):
-        if cand.exists():
+    for cand in (including.parent / file, find_graph(file)):
+        if cand is not None and cand.exists():
             if cand.resolve() in stack:
                 chain = " -> ".join(p.name for p in stack + (cand.resolve(),))
                 raise GraphError(f"graph include cycle: {chain}", where)

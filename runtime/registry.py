@@ -1,4 +1,10 @@
-"""Block type registry: type names to classes, plus ``module:Class`` import paths."""
+"""Block type registry: type names to classes, plus ``module:Class`` import paths.
+
+Short type names come from the block libraries declared under the entry-point group
+``cpgflow.blocks`` (:mod:`cpgflow.runtime.plugins`): cpgflow's own, and any plug-in package's. A
+library is imported only when a name is not found among the libraries already imported, so a
+graph of core blocks never imports the robot library.
+"""
 from __future__ import annotations
 
 import difflib
@@ -6,11 +12,9 @@ import importlib
 
 from .block import Block
 from .errors import GraphError
+from .plugins import BLOCKS, declared
 
 _REGISTRY: dict[str, type[Block]] = {}
-#: the packages whose blocks graph files may name without an import path; the robot's package
-#: (which imports pybullet) is loaded only when a name is not found in the others
-LIBRARIES = ("cpgflow.blocks", "cpgflow.robots.block")
 _LOADED: set[str] = set()
 
 
@@ -24,21 +28,33 @@ def register(cls: type[Block]) -> type[Block]:
     return cls
 
 
-def _load_library(everything: bool = False) -> None:
-    for name in LIBRARIES if everything else LIBRARIES[:1]:
-        if name not in _LOADED:
-            _LOADED.add(name)
-            importlib.import_module(name)
+def libraries() -> dict[str, str]:
+    """The declared block libraries: entry-point name -> module."""
+    return {name: ep.value for name, ep in declared(BLOCKS).items()}
+
+
+def _load_next() -> bool:
+    """Import the next declared library not imported yet; False when all are."""
+    for name, module in libraries().items():
+        if module not in _LOADED:
+            _LOADED.add(module)
+            try:
+                importlib.import_module(module)
+            except ImportError as exc:
+                raise GraphError(f"block library '{name}' ({module}) cannot be imported: {exc}") from None
+            return True
+    return False
 
 
 def registered() -> dict[str, type[Block]]:
-    _load_library(everything=True)
+    """Every block type of every declared library, by name."""
+    while _load_next():
+        pass
     return dict(sorted(_REGISTRY.items()))
 
 
 def resolve(type_name: str) -> type[Block]:
     """The class for ``type_name``: a registered name or ``package.module:ClassName``."""
-    _load_library()
     if ":" in type_name:
         module_name, _, attr = type_name.partition(":")
         try:
@@ -52,8 +68,8 @@ def resolve(type_name: str) -> type[Block]:
         if not (isinstance(cls, type) and issubclass(cls, Block)):
             raise GraphError(f"'{type_name}' is not a Block subclass")
         return cls
-    if type_name not in _REGISTRY:
-        _load_library(everything=True)
+    while type_name not in _REGISTRY and _load_next():
+        pass
     try:
         return _REGISTRY[type_name]
     except KeyError:
@@ -64,7 +80,6 @@ def resolve(type_name: str) -> type[Block]:
 
 def type_path(cls: type[Block]) -> str:
     """How a graph file names ``cls``: its registered name, else ``module:Class``."""
-    _load_library()
     if _REGISTRY.get(cls.__name__) is cls:
         return cls.__name__
     return f"{cls.__module__}:{cls.__qualname__}"

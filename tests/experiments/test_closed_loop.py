@@ -13,7 +13,7 @@ from cpgflow.experiments.closed_loop import (PERIOD, POSE, closed_loop_graph, cl
 from cpgflow.robots.sensors import CHANNELS
 from cpgflow.runtime import Graph, Recording
 from cpgflow.runtime.cli import main
-from cpgflow.runtime.scheduler import block_order
+from cpgflow.runtime.order import block_order
 
 from conftest import interrupt_cli
 

@@ -63,8 +63,8 @@ def test_shipped_graphs_are_found_from_any_directory(tmp_path, monkeypatch):
 
 
 def test_every_shipped_graph_validates(capsys):
-    from cpgflow.runtime.graph import shipped_graphs_dir
-    files = sorted(shipped_graphs_dir().glob("*.yaml"))
+    from cpgflow.runtime.plugins import graph_dirs
+    files = sorted(graph_dirs()[0].glob("*.yaml"))
     assert files
     for f in files:
         assert main(["validate", str(f)]) == 0, f

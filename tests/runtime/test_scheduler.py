@@ -227,10 +227,10 @@ def test_failed_run_keeps_what_it_recorded():
 
 def test_unprobed_run_generates_no_recording_code():
     sim = loop_graph().build()
-    assert "append" in sim.source
+    assert "append" in sim.source()
     g = loop_graph()
     g.probes.clear()
-    assert "append" not in g.build().source and "R[" not in g.build().source
+    assert "append" not in g.build().source() and "R[" not in g.build().source()
 
 
 def test_recording_round_trips_through_npz(tmp_path):

@@ -1,0 +1,73 @@
+"""The application's sub-commands, declared to the framework's CLI under the entry-point groups
+``cpgflow.commands`` (``experiment``, ``scenario``) and ``cpgflow.main`` (the main job that
+``cpgflow run`` runs without a graph). Importing this module imports no experiment and no
+pybullet: each command imports its code when it runs or adds its options.
+"""
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+from cpgflow.runtime.commands import Command
+
+
+# ----- experiment ---------------------------------------------------------------------------------
+def _args_experiment(sp: argparse.ArgumentParser) -> None:
+    from . import load_all
+
+    esub = sp.add_subparsers(dest="experiment", required=True)
+    for name, exp in load_all().items():
+        ep = esub.add_parser(name, help=exp.help)
+        ep.add_argument("--out", type=Path, default=Path("runs") / name, help="output folder")
+        ep.add_argument("--quiet", "-q", action="store_true", help="no progress bar")
+        exp.add_arguments(ep)
+        ep.set_defaults(experiment_obj=exp)
+
+
+def _experiment(args: argparse.Namespace) -> int:
+    exp = args.experiment_obj
+    start = time.perf_counter()
+    if getattr(args, "out", None):
+        Path(args.out).mkdir(parents=True, exist_ok=True)   # before the work: a bad --out fails at once
+    code = exp.run(args)
+    if not args.quiet:
+        print(f"{exp.name}: done in {time.perf_counter() - start:.1f} s, results in {args.out}")
+    return code
+
+
+EXPERIMENT = Command("experiment", "reproduce a result of the paper", _args_experiment, _experiment)
+
+
+# ----- scenario -----------------------------------------------------------------------------------
+def _args_scenario(sp: argparse.ArgumentParser) -> None:
+    from . import scenarios
+    scenarios.add_arguments(sp)
+
+
+def _scenario(args: argparse.Namespace) -> int:
+    from . import scenarios
+    return scenarios.main(args)
+
+
+SCENARIO = Command("scenario", "run a Table 1 scenario in the closed loop and print its verdict as "
+                               "JSON (--list: every scenario)", _args_scenario, _scenario)
+
+
+# ----- the main job ---------------------------------------------------------------------------------
+def _args_main(g) -> None:
+    g.add_argument("--out", help="output folder (default runs/main)")
+    g.add_argument("--world", help="a shipped world or a world YAML file (default parcours)")
+    g.add_argument("--seconds", type=float, help="simulated seconds (default 600)")
+    g.add_argument("--gui", action="store_true", help="show the pybullet window")
+
+
+def _main(args: argparse.Namespace) -> int:
+    from cpgflow.runtime import parse_set
+
+    from . import closed_loop
+    return closed_loop.main_job(args, sets=parse_set(args.set))
+
+
+MAIN = Command("main job", "the closed-loop AMOS-WD06 walking the parcours headless into runs/main/",
+               _args_main, _main)

@@ -1,0 +1,79 @@
+"""One entry of a graph: a block (a type with parameters) or a subgraph, with its input wiring.
+
+A :class:`Node` is what a graph file's ``blocks:`` entry says, before anything is built. Its
+``inputs`` map each input port to a source: ``block.port``, ``sub.port`` (a subgraph's exposed
+output) or ``inputs.NAME`` (the enclosing graph's own input); the key ``"*"`` with a bare block
+name (``{"*": robot}``) connects every remaining input to the same-named output of that block.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
+
+from .block import Block
+from .errors import GraphError, Location
+from .registry import resolve
+from .yamlio import Positions
+
+if TYPE_CHECKING:
+    from .graph import Graph
+
+#: the ``inputs:`` key that connects every remaining input by name: ``{"*": robot}``
+ALL = "*"
+
+
+@dataclass
+class Node:
+    """A block of a graph: a leaf block type with params, or a subgraph with overrides."""
+
+    name: str
+    type: str | None = None
+    params: dict[str, Any] = field(default_factory=dict)
+    inputs: dict[str, str] = field(default_factory=dict)
+    rate: int | None = None  # None: the block type's own rate
+    doc: str | None = None
+    graph: "Graph | None" = None
+    graph_file: str | None = None
+    pos: Positions | None = None
+    path: tuple = ()
+    cls: type[Block] | None = None  # set when added in code (the class may not be importable)
+
+    @property
+    def is_subgraph(self) -> bool:
+        return self.graph is not None
+
+    def where(self, *sub: Any, key: bool = False) -> Location | None:
+        """Location of this node's entry (or a field of it) in its graph file."""
+        if self.pos is None:
+            return None
+        return self.pos.at(self.path + sub, key=key)
+
+    def block_class(self) -> type[Block]:
+        if self.cls is not None:
+            return self.cls
+        try:
+            return resolve(self.type)
+        except GraphError as exc:
+            raise GraphError(exc.message, self.where("type")) from None
+
+
+def parse_ref(ref: str) -> tuple[str, str]:
+    """'a.b.port' -> ('a.b', 'port')."""
+    head, _, port = ref.rpartition(".")
+    if not head:
+        raise GraphError(f"'{ref}' is not a 'block.port' reference")
+    return head, port
+
+
+def parse_ref(ref: str) -> tuple[str, str]:
+    """'a.b.port' -> ('a.b', 'port')."""
+    head, _, port = ref.rpartition(".")
+    if not head:
+        raise GraphError(f"'{ref}' is not a 'block.port' reference")
+    return head, port
+
+
+def source_block(port: str, ref: str) -> str:
+    """The block (or 'inputs') an entry of ``inputs:`` reads from: 'robot' for both
+    ``FC1: robot.FC1`` and ``"*": robot``."""
+    return ref if port == ALL else parse_ref(ref)[0]
