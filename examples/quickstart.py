@@ -24,7 +24,7 @@ def main() -> None:
 
     # a self-exciting neuron driven by a graph input, one drive per batch instance
     g = Graph("quickstart", dt=0.037)
-    from cpgflow.runtime.model import InputSpec
+    from cpgflow.runtime.fileformat import InputSpec
     g.inputs["drive"] = InputSpec(dtype="float64", doc="external drive")
     g.add("sum", "Sum", {"n": 2, "weights": [1.0, 1.2]}, inputs={"in0": "inputs.drive", "in1": "neuron.y"})
     g.add("neuron", "TanhNeuron", {"w": 2.0}, inputs={"x": "sum.y"})

@@ -18,7 +18,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from cpgflow.runtime import Graph  # noqa: E402
-from cpgflow.runtime.model import InputSpec  # noqa: E402
+from cpgflow.runtime.fileformat import InputSpec  # noqa: E402
 
 
 def build_graph() -> Graph:

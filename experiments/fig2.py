@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from cpgflow.runtime import Graph
-from cpgflow.runtime.model import InputSpec
+from cpgflow.runtime.fileformat import InputSpec
 from cpgflow.runtime.progress import Progress
 from cpgflow.runtime.files import write_csv
 

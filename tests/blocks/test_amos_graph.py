@@ -12,11 +12,11 @@ import pytest
 from cpgflow.blocks.motor import CTR, LEGS
 from cpgflow.runtime import Graph
 from cpgflow.runtime.cli import main
-from cpgflow.runtime.graph import shipped_graphs_dir
-from cpgflow.runtime.model import InputSpec
+from cpgflow.runtime.plugins import graph_dirs
+from cpgflow.runtime.fileformat import InputSpec
 
-GRAPH_FILES = sorted(shipped_graphs_dir().glob("*.yaml"))
-AMOS = shipped_graphs_dir() / "amos_wd06.yaml"
+GRAPH_FILES = sorted(graph_dirs()[0].glob("*.yaml"))
+AMOS = graph_dirs()[0] / "amos_wd06.yaml"
 SENSORS = ("FC1", "FC2", "FC3", "FC4", "FC5", "FC6", "GR", "IM", "LDR1", "LDR2", "IR7", "AW", "UD",
            "IR1", "IR2", "IR3", "IR4", "IR5", "IR6", "I")
 
@@ -216,7 +216,7 @@ def test_open_loop_run_from_an_input_file_records_the_joint_targets(tmp_path, ca
 
 
 def test_learning_variant_learns_the_slope_weight_only():
-    g = Graph.load(shipped_graphs_dir() / "amos_wd06_learning.yaml")
+    g = Graph.load(graph_dirs()[0] / "amos_wd06_learning.yaml")
     g.set_param("gait.error.I_d", 0.1)   # 2 A, in the current sensor's units (20 A full scale)
     ticks = 1200
     rec = g.build().run(ticks, inputs={"IM": np.full(ticks, 0.2), "I": np.full(ticks, 5.0)})

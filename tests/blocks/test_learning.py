@@ -7,7 +7,7 @@ import pytest
 
 from cpgflow.blocks.learning import load_weights, save_weights
 from cpgflow.runtime import Block, Graph, In, Out, ParameterError
-from cpgflow.runtime.model import InputSpec
+from cpgflow.runtime.fileformat import InputSpec
 
 I_D = 0.5
 #: total motor current on the slope per period: only the slow wave (p = 9) climbs at I_d

@@ -10,7 +10,7 @@ import pytest
 from cpgflow.blocks.motor import JOINT_NAMES
 from cpgflow.blocks.selector import PRIORITY, TABLE_1
 from cpgflow.runtime import Graph, ParameterError
-from cpgflow.runtime.model import InputSpec
+from cpgflow.runtime.fileformat import InputSpec
 
 DTYPES = {"f": "float64", "i": "int64", "b": "bool"}
 

@@ -12,7 +12,7 @@ import pytest
 from cpgflow.blocks.learning import load_weights, save_weights
 from cpgflow.experiments import learning as L
 from cpgflow.runtime import Graph
-from cpgflow.runtime.model import InputSpec
+from cpgflow.runtime.fileformat import InputSpec
 
 
 def controller_entry(path):
