@@ -1,25 +1,30 @@
-"""The cpgflow block library, one module per family. Importing it registers every block type."""
-from . import arithmetic, delays, neurons, sources  # noqa: F401  (registration side effects)
-from . import cpg  # noqa: F401
-from . import learning, motor, postprocessing, preprocessing, psn, reflex, selector, vrn  # noqa: F401
+"""The cpgflow block library, one module per family. Importing it registers every block type
+(each module registers its blocks as it is imported)."""
 from .arithmetic import Constant, Gain, Product, Sum
 from .cpg import ChaosCPG, SO2Oscillator
 from .delays import UnitDelay
 from .learning import CurrentError, LearningNeuron
 from .motor import DelayLine, JointMapping, MotorNeurons, SwingGate
 from .neurons import SigmoidNeuron, TanhNeuron
+from .orienting import Orienting
 from .postprocessing import PostHysteresis, PostIntegrator
-from .preprocessing import (HysteresisNeuron, LowPassNeuron, MinimalRecurrentController, SensorScale,
-                            ThresholdDetector)
+from .preprocessing import (
+    HysteresisNeuron,
+    LowPassNeuron,
+    MinimalRecurrentController,
+    SensorScale,
+    ThresholdDetector,
+)
 from .psn import PSN
 from .reflex import UpsideDownReflex
 from .selector import PeriodSelector
 from .sources import Replay
 from .vectors import Concat, Norm, Pick
-from .vrn import VRN, Orienting
+from .vrn import VRN
 
-__all__ = ["Constant", "Gain", "Sum", "Product", "UnitDelay", "TanhNeuron", "SigmoidNeuron", "Replay"]
-__all__ += ["ChaosCPG", "SO2Oscillator", "Pick", "Norm", "Concat"]
-__all__ += ["SensorScale", "HysteresisNeuron", "LowPassNeuron", "ThresholdDetector", "MinimalRecurrentController",
-            "PeriodSelector", "PostHysteresis", "PostIntegrator", "PSN", "VRN", "Orienting", "MotorNeurons",
-            "DelayLine", "SwingGate", "JointMapping", "UpsideDownReflex", "CurrentError", "LearningNeuron"]
+__all__ = ["Constant", "Gain", "Sum", "Product", "UnitDelay", "TanhNeuron", "SigmoidNeuron", "Replay",
+           "ChaosCPG", "SO2Oscillator", "Pick", "Norm", "Concat",
+           "SensorScale", "HysteresisNeuron", "LowPassNeuron", "ThresholdDetector",
+           "MinimalRecurrentController", "PeriodSelector", "PostHysteresis", "PostIntegrator", "PSN", "VRN",
+           "Orienting", "MotorNeurons", "DelayLine", "SwingGate", "JointMapping", "UpsideDownReflex",
+           "CurrentError", "LearningNeuron"]
