@@ -1,5 +1,12 @@
-"""Period selection: Table 1 of the paper [P] with a configurable priority order [D] (spec §7)."""
+"""Period selection: Table 1 of the paper [P] with a configurable priority order [D] (spec §7).
+
+The one place Table 1, its priority and the selector's thresholds are written: PeriodSelector
+takes them as its defaults (graphs/gait_selection.yaml sets none of them), and a reader of a
+recording classifies behaviour with :func:`period_for` instead of restating them.
+"""
 from __future__ import annotations
+
+from collections.abc import Iterable, Mapping
 
 from pydantic import BaseModel, Field, field_validator, model_validator
 
@@ -18,16 +25,31 @@ TABLE_1: dict[str, int | None] = {
     "level_floor": 5,        # tetrapod
 }
 STIMULI = tuple(TABLE_1)
-#: the default priority [D], highest first: protect the robot, then escape, then the terrain
+#: Table 1 [P]: the period without any specific input, the slow wave gait
+DEFAULT_PERIOD = 9
+#: PeriodSelector's default priority [D], highest first: protect the robot, then escape, then
+#: the light, then the terrain. Rough ground ranks above the downward slope (spec §7 suggests it
+#: below): a foot in a hole tips the body 7-9° nose down for a second, and a downward-slope
+#: detection there switched the fast wave off on rough ground; on a real slope the feet find the
+#: ground again within seconds of its crest, rough clears and the transition gait follows.
 PRIORITY = ("upside_down", "losing_contact", "predator", "strong_light", "light",
-            "up_slope", "down_slope", "rough", "level_floor")
+            "up_slope", "rough", "down_slope", "level_floor")
+#: a stimulus is active while its detector signal exceeds this [D] (the detectors are 0/1 flags)
+THRESHOLD = 0.5
 
 
-def _known(names, what: str):
+def period_for(active: Mapping[str, bool]) -> int | None:
+    """The period PeriodSelector (with its defaults) chooses while the stimuli ``active`` maps to
+    True are sensed: the Table 1 period of the highest-priority one, DEFAULT_PERIOD if none is,
+    None if that one keeps the current period (upside-down)."""
+    _known(active, "period_for")
+    return next((TABLE_1[name] for name in PRIORITY if active.get(name, False)), DEFAULT_PERIOD)
+
+
+def _known(names: Iterable[str], what: str) -> None:
     unknown = [n for n in names if n not in TABLE_1]
     if unknown:
         raise ValueError(f"{what}: unknown stimuli {unknown}; known: {list(STIMULI)}")
-    return names
 
 
 @register
@@ -35,11 +57,11 @@ class PeriodSelector(Block):
     """Period selector: p of the highest-priority active stimulus of Table 1 (spec §7).
 
     Each input is a preprocessed detector signal (a 0/1 flag or a graded value); it is active
-    while it exceeds its threshold. Periods: level floor 5, upward slope 8, rough terrain 8,
-    losing ground contact 0 (chaos: control off), downward slope 6, light 4, strong light 1,
-    predator 4, default 9. Turned upside-down keeps the current period (Table 1 says "any"; the
-    reflex holds the posture meanwhile), so the gait resumes unchanged when the robot is
-    turned back. Obstacles do not change the period (the orienting unit steers away).
+    while it exceeds its threshold. By default p is the :data:`TABLE_1` period of the active
+    stimulus first in :data:`PRIORITY`, :data:`DEFAULT_PERIOD` without any (as
+    :func:`period_for` computes it). Turned upside-down keeps the current period (Table 1 says
+    "any"; the reflex holds the posture meanwhile), so the gait resumes unchanged when the robot
+    is turned back. Obstacles do not change the period (the orienting unit steers away).
 
     p is the selector's state (one tick of delay, like a neuron): it changes only on the tick
     after the decision changes, and each change resets the CPG's control.
@@ -52,15 +74,17 @@ class PeriodSelector(Block):
 
     class Params(BaseModel):
         periods: dict[str, int | None] = Field(default_factory=dict,
-                                               description="overrides of Table 1 (stimulus -> period; 0 = chaos, "
-                                               "null = keep the current period)")
+                                               description="overrides of Table 1 (stimulus -> period; "
+                                               "0 = chaos, null = keep the current period)")
         thresholds: dict[str, float] = Field(default_factory=dict,
                                              description="per stimulus: active while the input exceeds it "
-                                             "(default 0.5 for every stimulus)")
-        priority: list[str] = Field(list(PRIORITY), description="stimuli, highest priority first; a stimulus "
-                                    "left out is ignored")
-        default_period: int = Field(9, ge=0, description="period without any active stimulus (slow wave)")
-        p0: int = Field(9, ge=0, description="period at tick 0")
+                                             f"(default {THRESHOLD} for every stimulus)")
+        priority: list[str] = Field(list(PRIORITY), description="stimuli, highest priority first; a "
+                                    "stimulus left out is ignored")
+        default_period: int = Field(DEFAULT_PERIOD, ge=0, description="period without any active stimulus "
+                                    "(slow wave)")
+        p0: int = Field(DEFAULT_PERIOD, ge=0, description="period at tick 0 (the default gait until the "
+                        "first decision)")
         force: int | None = Field(None, ge=0, description="if set, p is this period at every tick "
                                   "(0 = chaos), and the stimuli are ignored")
 
@@ -80,14 +104,14 @@ class PeriodSelector(Block):
                 raise ValueError(f"periods must be >= 0 (0 = chaos) or null, got {bad}")
             return self
 
-    inputs = tuple(In(name, default=0.0, doc=f"detector signal; Table 1 period {p if p is not None else 'kept'}")
-                   for name, p in TABLE_1.items())
+    inputs = tuple(In(name, default=0.0, doc="detector signal; Table 1 period "
+                      + ("kept" if p is None else str(p))) for name, p in TABLE_1.items())
     outputs = (Out("p", "int64", state="p", doc="target period (0 = chaos, control off)"),)
     states = (State("p", init=lambda b: b.p0 if b.force is None else b.force, dtype="int64"),)
 
     def configure(self):
         periods = {**TABLE_1, **self.periods}
-        thresholds = {name: self.thresholds.get(name, 0.5) for name in STIMULI}
+        thresholds = {name: self.thresholds.get(name, THRESHOLD) for name in STIMULI}
         # lowest priority first: each higher-priority stimulus overrides what is below it
         self._rules = [(STIMULI.index(n), thresholds[n], periods[n]) for n in reversed(self.priority)]
 

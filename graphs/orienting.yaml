@@ -23,37 +23,31 @@ outputs:
   u_R: orient.u_R
 
 blocks:
-  # [D] every raw 0..1 onto −1..1 (in_range [0, 1]): 0 = nothing sensed -> −1
-  ir1_s: {type: SensorScale, params: {in_range: [0, 1], out_range: [-1, 1]}, inputs: {x: inputs.IR1}}
-  ir2_s: {type: SensorScale, params: {in_range: [0, 1], out_range: [-1, 1]}, inputs: {x: inputs.IR2}}
-  ir3_s: {type: SensorScale, params: {in_range: [0, 1], out_range: [-1, 1]}, inputs: {x: inputs.IR3}}
-  ir4_s: {type: SensorScale, params: {in_range: [0, 1], out_range: [-1, 1]}, inputs: {x: inputs.IR4}}
+  # [D] every raw IR reading (in_range: SensorScale's default, 0..1) onto −1..1: 0 = nothing sensed -> −1
+  ir1_s: {type: SensorScale, params: {out_range: [-1, 1]}, inputs: {x: inputs.IR1}}
+  ir2_s: {type: SensorScale, params: {out_range: [-1, 1]}, inputs: {x: inputs.IR2}}
+  ir3_s: {type: SensorScale, params: {out_range: [-1, 1]}, inputs: {x: inputs.IR3}}
+  ir4_s: {type: SensorScale, params: {out_range: [-1, 1]}, inputs: {x: inputs.IR4}}
   # [D] light 0..0.12 (0..60 lx) onto −1..1: a side counts as lit above 30 lx, the level at which
   # the gait selector sees light (preprocessing.yaml light_L), and is fully lit from 45 lx on
   ldr1_s: {type: SensorScale, params: {in_range: [0, 0.12], out_range: [-1, 1]}, inputs: {x: inputs.LDR1}}
   ldr2_s: {type: SensorScale, params: {in_range: [0, 0.12], out_range: [-1, 1]}, inputs: {x: inputs.LDR2}}
-  ir_front:                      # [G] AMOS II values g 4.7, self 2.4, cross −3.5
-    type: MinimalRecurrentController
-    params: {g: 4.7, w_self: 2.4, w_cross: -3.5}
-    inputs: {x_L: ir1_s.y, x_R: ir2_s.y}
-  ir_legs:
-    type: MinimalRecurrentController
-    params: {g: 4.7, w_self: 2.4, w_cross: -3.5}
-    inputs: {x_L: ir3_s.y, x_R: ir4_s.y}
-  # [D] the light pair without recurrence (self 0, cross 0: y = tanh(4.7·x) per side). With the
-  # [G] weights a side that wins holds even when both LDRs are lit, so near a lamp the robot kept
-  # turning on the spot; without them it turns toward the lit side until both are lit, then walks
-  # straight at the lamp
+  # [G] the AMOS II gain and weights: MinimalRecurrentController's defaults (blocks/preprocessing.py)
+  ir_front: {type: MinimalRecurrentController, inputs: {x_L: ir1_s.y, x_R: ir2_s.y}}
+  ir_legs: {type: MinimalRecurrentController, inputs: {x_L: ir3_s.y, x_R: ir4_s.y}}
+  # [D] the light pair without recurrence (self 0, cross 0: y = tanh(g·x) per side, g the [G]
+  # default). With the [G] weights a side that wins holds even when both LDRs are lit, so near a
+  # lamp the robot kept turning on the spot; without them it turns toward the lit side until both
+  # are lit, then walks straight at the lamp
   ldr:
     type: MinimalRecurrentController
-    params: {g: 4.7, w_self: 0.0, w_cross: 0.0}
+    params: {w_self: 0.0, w_cross: 0.0}
     inputs: {x_L: ldr1_s.y, x_R: ldr2_s.y}
+  # [D] w_ir and ir_sides: Orienting's defaults, with their reasons (blocks/orienting.py)
   orient:
     type: Orienting
     params:
-      w_ir: 1.0                  # [D] 1: a full obstacle detection reverses the opposite side
       w_ldr: 0.5                 # [D] 0.5: a full left-right light difference stops that side (u = 0),
                                  # so the robot pivots toward the lamp while the other side walks
-      ir_sides: [L, R, L, R]     # [D] IR1, IR3 left; IR2, IR4 right
     inputs: {IR1: ir_front.y_L, IR2: ir_front.y_R, IR3: ir_legs.y_L, IR4: ir_legs.y_R,
              LDR1: ldr.y_L, LDR2: ldr.y_R}
