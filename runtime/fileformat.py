@@ -22,6 +22,8 @@ from pydantic import BaseModel, ConfigDict, Field, field_validator, model_valida
 NAME_PATTERN = r"^[A-Za-z_][A-Za-z0-9_]*$"
 REF_PATTERN = r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)+$"
 RESERVED = {"inputs"}
+#: the ``inputs:`` key that connects every remaining input by name: ``{"*": robot}``
+ALL_INPUTS = "*"
 
 
 class InputSpec(BaseModel):
@@ -45,7 +47,9 @@ class BlockSpec(BaseModel):
     params: dict[str, Any] = Field(default_factory=dict,
                                    description="parameters; for a subgraph, 'member.param' overrides")
     inputs: dict[str, str] = Field(default_factory=dict,
-                                   description="input port -> source 'block.port' or 'inputs.NAME'")
+                                   description="input port -> source 'block.port' or 'inputs.NAME'; "
+                                   "'*' -> a block name (or 'inputs'): every other input from the "
+                                   "same-named output of that block")
     rate: int | None = Field(None, ge=1, description="update every `rate` ticks of the base clock and hold "
                                                     "the outputs between; default: the block type's rate (1)")
     doc: str | None = None
@@ -61,6 +65,11 @@ class BlockSpec(BaseModel):
     def _refs(cls, v: dict[str, str]) -> dict[str, str]:
         import re
         for port, ref in v.items():
+            if port == ALL_INPUTS:
+                if not isinstance(ref, str) or not re.match(NAME_PATTERN, ref):
+                    raise ValueError(f"input '*': connects every other input to the same-named output "
+                                     f"of one block: name the block (or 'inputs'), got {ref!r}")
+                continue
             if not isinstance(ref, str) or not re.match(REF_PATTERN, ref):
                 raise ValueError(f"input '{port}': source must be 'block.port' or 'inputs.NAME', got {ref!r}")
         return v
@@ -79,7 +88,8 @@ class GraphSpec(BaseModel):
     inputs: dict[str, InputSpec | None] = Field(default_factory=dict)
     outputs: dict[str, str] = Field(default_factory=dict, description="exposed output -> 'block.port'")
     blocks: dict[str, BlockSpec] = Field(default_factory=dict)
-    probes: list[str] = Field(default_factory=list, description="ports to record, 'block.port'")
+    probes: list[str] = Field(default_factory=list,
+                              description="ports to record, 'block.port'; 'block.*' records every output")
 
 
 def json_schema() -> str:

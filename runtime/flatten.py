@@ -239,7 +239,12 @@ def _infer_top_inputs(top: _Scope, flat: FlatGraph) -> None:
 
 def _first_consumer(scope: _Scope, input_name: str, flat: FlatGraph) -> Port | None:
     for name, node in scope.graph.nodes.items():
-        for port, ref in node.inputs.items():
+        if node.is_subgraph:
+            ports = list(node.graph.inputs)
+        else:
+            fb = flat.blocks.get(scope.full(name))
+            ports = list(fb.in_ports) if fb is not None else []
+        for port, ref in _connections(scope, name, node, ports, None).items():
             if ref == f"inputs.{input_name}":
                 if node.is_subgraph:
                     found = _first_consumer(scope.subscopes[name], port, flat)
@@ -252,12 +257,52 @@ def _first_consumer(scope: _Scope, input_name: str, flat: FlatGraph) -> Port | N
     return None
 
 
+def _outputs_of(scope: _Scope, name: str) -> list[str] | None:
+    """The output names of block ``name`` of this scope ('inputs': the graph's own inputs);
+    None if there is no such block."""
+    if name == "inputs":
+        return list(scope.graph.inputs)
+    node = scope.graph.nodes.get(name)
+    if node is None:
+        return None
+    if node.is_subgraph:
+        return list(node.graph.outputs)
+    fb = scope.flat.blocks.get(scope.full(name))
+    return list(fb.out_ports) if fb is not None else []
+
+
+def _connections(scope: _Scope, name: str, node: Node, ports: list[str], errors: list | None) -> dict[str, str]:
+    """``node.inputs`` with a ``"*": src`` entry expanded: every port in ``ports`` not connected
+    explicitly reads the same-named output of ``src``."""
+    explicit = {p: r for p, r in node.inputs.items() if p != ALL}
+    src = node.inputs.get(ALL)
+    if src is None:
+        return explicit
+    outs = _outputs_of(scope, src)
+    where = node.where("inputs", ALL)
+    if outs is None:
+        if errors is not None:
+            import difflib
+            close = difflib.get_close_matches(src, [*scope.graph.nodes, "inputs"], n=1)
+            hint = f" — did you mean '{close[0]}'?" if close else ""
+            errors.append(GraphError(f"{scope.full(name)}: inputs '*': no block named '{src}'{hint}", where))
+        return explicit
+    remaining = [p for p in ports if p not in explicit]
+    matched = {p: f"{src}.{p}" for p in remaining if p in outs}
+    if not matched and errors is not None:
+        why = (f"every input of '{name}' is connected explicitly" if not remaining else
+               f"no remaining input of '{name}' ({', '.join(remaining)}) is named like an output of "
+               f"'{src}' ({', '.join(outs) or 'none'})")
+        errors.append(GraphError(f"{scope.full(name)}: inputs '*' connects nothing: {why}", where))
+    return {**explicit, **matched}
+
+
 def _wire(scope: _Scope, errors: list) -> None:
     g, flat = scope.graph, scope.flat
     for name, node in g.nodes.items():
         if node.is_subgraph:
             sub = scope.subscopes[name]
-            for port, ref in node.inputs.items():
+            for port, ref in _connections(scope, name, node, list(sub.graph.inputs), errors).items():
                 where = node.where("inputs", port)
                 if port not in sub.graph.inputs:
                     errors.append(GraphError(f"{scope.full(name)}.{port}: subgraph '{sub.graph.label}' "
@@ -281,7 +326,8 @@ def _wire(scope: _Scope, errors: list) -> None:
         fb = flat.blocks.get(scope.full(name))
         if fb is None:
             continue
-        for port, ref in node.inputs.items():
+        connections = _connections(scope, name, node, list(fb.in_ports), errors)
+        for port, ref in connections.items():
             if port not in fb.in_ports:
                 import difflib
                 close = difflib.get_close_matches(port, list(fb.in_ports), n=1)
@@ -314,7 +360,7 @@ def _wire(scope: _Scope, errors: list) -> None:
         for port, p in fb.in_ports.items():
             if port in fb.inputs:
                 continue
-            if p.required and port not in node.inputs:
+            if p.required and port not in connections:
                 errors.append(GraphError(f"required input {fb.name}.{port} ({p.type_str}"
                                          f"{', ' + p.doc if p.doc else ''}) is not connected",
                                          node.where()))
@@ -345,11 +391,28 @@ def _exposed(top: _Scope, flat: FlatGraph, errors: list) -> None:
     _collect_probes(top, flat, errors)
 
 
+def _every_output(scope: _Scope, path: str, where: Location | None) -> list[str]:
+    """'robot' -> ['robot.FC1', ...]: every output of the block (or subgraph) at ``path``."""
+    head, _, rest = path.partition(".")
+    if rest:
+        if head not in scope.subscopes:
+            raise GraphError(f"'{path}.*': '{head}' is not a subgraph of '{scope.graph.label}'", where)
+        return [f"{head}.{r}" for r in _every_output(scope.subscopes[head], rest, where)]
+    outs = _outputs_of(scope, head) if head != "inputs" else None
+    if outs is None:
+        raise GraphError(f"'{path}.*': no block named '{head}'", where)
+    return [f"{head}.{p}" for p in outs]
+
+
 def _collect_probes(scope: _Scope, flat: FlatGraph, errors: list) -> None:
     g = scope.graph
     for i, ref in enumerate(g.probes):
         where = g.pos.at(("probes", i)) if g.pos else None
         try:
+            if ref.endswith(".*"):
+                for each in _every_output(scope, ref[:-2], where):
+                    flat.probes[scope.prefix + each] = scope.resolve_dotted(each, where)
+                continue
             flat.probes[scope.prefix + ref] = scope.resolve_dotted(ref, where)
         except GraphError as exc:
             errors.append(exc)

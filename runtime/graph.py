@@ -200,7 +200,7 @@ class Graph:
         new_out = {p.name: p for p in new_block.output_ports()}
         old_block = None if old.is_subgraph else old.block_class()(**old.params)
         for port in old.inputs:
-            if port not in new_in:
+            if port != ALL and port not in new_in:
                 raise GraphError(f"cannot replace '{name}' by {type_name}: it has no input '{port}' "
                                  f"(driven by {old.inputs[port]}); it has {sorted(new_in)}")
         for consumer, port, ref in self._consumers(name):

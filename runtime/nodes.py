@@ -13,14 +13,11 @@ from typing import TYPE_CHECKING, Any
 from .block import Block
 from .errors import GraphError, Location
 from .registry import resolve
+from .fileformat import ALL_INPUTS as ALL
 from .yamlio import Positions
 
 if TYPE_CHECKING:
     from .graph import Graph
-
-#: the ``inputs:`` key that connects every remaining input by name: ``{"*": robot}``
-ALL = "*"
-
 
 @dataclass
 class Node:

@@ -92,8 +92,10 @@ def diagram(graph: Graph) -> Diagram:
         ins = []
         for port in fb.in_ports:
             src = fb.inputs.get(port)
-            const = src is not None and src.kind == "const"
-            ins.append(Port(port, f"{port}={short(src.value)}" if const else port, const))
+            if src is not None and src.kind == "const":
+                ins.append(Port(port, f"{port}={short(src.value)}", const=True))
+            else:
+                ins.append(Port(port, port))
         rate = f" · every {fb.rate} ticks" if fb.rate > 1 else ""
         boxes[name] = Box(name, name.rpartition(".")[2], fb.block.type_name + rate,
                           fb.block.kind or "", fb.cluster, ins, [Port(p, p) for p in fb.out_ports])

@@ -1,0 +1,3 @@
+blocks:
+  drive: {type: Constant}
+  neuron: {type: TanhNeuron, inputs: {x: drive.y, "*": drive}}
