@@ -9,7 +9,8 @@ from cpgflow.runtime import Block, In, Out, register
 
 
 class _Shaped(BaseModel):
-    shape: list[int] = Field(default_factory=list, description="per-instance shape of the signal; [] = scalar")
+    shape: list[int] = Field(default_factory=list,
+                             description="per-instance shape of the signal; [] = scalar")
 
 
 @register

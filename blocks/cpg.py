@@ -15,7 +15,7 @@ Pair = tuple[float, float]
 
 def _any(a) -> bool:
     """True if any instance is True (a Python bool in single mode, an array in batched mode)."""
-    return a.any() if isinstance(a, np.ndarray) else a
+    return bool(a.any()) if isinstance(a, np.ndarray) else bool(a)
 
 
 def _plain(v):

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import re
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 from pydantic import BaseModel, Field, field_validator, model_validator
@@ -49,7 +49,7 @@ class CurrentError(Block):
                 State("k", 0, "int64", doc="write position in `excess`"),
                 State("seen", 0, "int64", doc="samples in the window so far (at most `window`)"))
 
-    def update(self, I, excess, k, seen):
+    def update(self, I, excess, k, seen):  # noqa: E741  (the paper's name of the current sensor)
         excess[..., ring_slot(k)] = I - self.I_d
         seen = self.m.minimum(seen + 1, self.window)
         mean = self.m.sum(excess) / seen
@@ -109,8 +109,8 @@ class LearningNeuron(Block):
         @model_validator(mode="after")
         def _map(self):
             if len(self.periods) != len(self.thresholds) + 1:
-                raise ValueError(f"{len(self.thresholds)} thresholds need {len(self.thresholds) + 1} periods, "
-                                 f"got {len(self.periods)}")
+                raise ValueError(f"{len(self.thresholds)} thresholds need {len(self.thresholds) + 1} "
+                                 f"periods, got {len(self.periods)}")
             if any(b <= a for a, b in zip(self.thresholds, self.thresholds[1:])):
                 raise ValueError(f"thresholds must increase: {self.thresholds}")
             if self.w0 is not None and len(self.w0) != len(self.sensors):
@@ -174,7 +174,8 @@ def save_weights(path: str | Path, sim: Any, block: str, instance: int = 0) -> P
         raise TypeError(f"block '{block}' is a {lrn.type_name}, not a LearningNeuron")
     w = sim.state[block]["w"][instance]
     path = Path(path)
-    write_atomic(path, dump_yaml({"weights": {n: float(x) for n, x in zip(lrn.sensors, w)}}))
+    sensors = cast(LearningNeuron.Params, lrn.params).sensors
+    write_atomic(path, dump_yaml({"weights": {n: float(x) for n, x in zip(sensors, w)}}))
     return path
 
 

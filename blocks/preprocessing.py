@@ -23,8 +23,8 @@ class SensorScale(Block):
     """
 
     class Params(BaseModel):
-        in_range: tuple[float, float] = Field((0.0, 1.0), description="raw values [lo, hi] that map to out_range "
-                                              "(lo > hi inverts the sensor)")
+        in_range: tuple[float, float] = Field((0.0, 1.0), description="raw values [lo, hi] that map to "
+                                              "out_range (lo > hi inverts the sensor)")
         out_range: tuple[float, float] = Field((0.0, 1.0), description="neuron range [lo, hi], "
                                                "e.g. [-1, 1] for s = 2x − 1")
 
@@ -84,7 +84,8 @@ class LowPassNeuron(Block):
     kind = "neuron"
 
     class Params(BaseModel):
-        w_self: float = Field(0.9, ge=0.0, lt=1.0, description="self weight; time constant 1/(1 − w_self) ticks")
+        w_self: float = Field(0.9, ge=0.0, lt=1.0,
+                              description="self weight; time constant 1/(1 − w_self) ticks")
         rectify: bool = Field(False, description="low-pass |x| (an envelope) instead of x")
         y0: float = Field(0.0, description="initial activity")
 
@@ -115,9 +116,10 @@ class ThresholdDetector(Block):
 
     class Params(BaseModel):
         threshold: float = Field(0.5, description="switch-on level")
-        release: float | None = Field(None, description="switch-off level, on the inactive side of threshold; "
-                                      "default = threshold (no hysteresis)")
-        direction: Literal["above", "below"] = Field("above", description="detect x above or below the levels")
+        release: float | None = Field(None, description="switch-off level, on the inactive side of "
+                                      "threshold; default = threshold (no hysteresis)")
+        direction: Literal["above", "below"] = Field("above",
+                                                     description="detect x above or below the levels")
         as_bool: bool = Field(False, description="output bool instead of 1.0/0.0")
         initial: bool = Field(False, description="state at tick 0")
 

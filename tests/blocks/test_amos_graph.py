@@ -12,8 +12,8 @@ import pytest
 from cpgflow.blocks.motor import CTR, LEGS
 from cpgflow.runtime import Graph
 from cpgflow.runtime.cli import main
-from cpgflow.runtime.plugins import graph_dirs
 from cpgflow.runtime.fileformat import InputSpec
+from cpgflow.runtime.plugins import graph_dirs
 
 GRAPH_FILES = sorted(graph_dirs()[0].glob("*.yaml"))
 AMOS = graph_dirs()[0] / "amos_wd06.yaml"

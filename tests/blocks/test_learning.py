@@ -109,7 +109,8 @@ def test_the_period_map_and_weight_files_are_checked(tmp_path):
     with pytest.raises(ParameterError, match="thresholds need"):
         Graph().add("l", "LearningNeuron", {"sensors": ["IM"], "thresholds": [0.1], "periods": [4]})
     with pytest.raises(ParameterError, match="increase"):
-        Graph().add("l", "LearningNeuron", {"sensors": ["IM"], "thresholds": [0.5, 0.1], "periods": [4, 5, 9]})
+        Graph().add("l", "LearningNeuron",
+                    {"sensors": ["IM"], "thresholds": [0.5, 0.1], "periods": [4, 5, 9]})
     bad = tmp_path / "w.yaml"
     bad.write_text("weights: {IM: 0.5, FC1: 0.2}\n")
     for file, problem in ((bad, "FC1"), (tmp_path / "none.yaml", "cannot read")):
@@ -126,7 +127,8 @@ def test_learning_is_identical_in_single_and_batched_mode():
     for i in range(batch):
         single = slope_task().build(mode="single").run(500, inputs=inputs[i])
         for key in single:
-            np.testing.assert_array_equal(single[key][:, 0], batched[key][:, i], err_msg=f"{key}, instance {i}")
+            np.testing.assert_array_equal(single[key][:, 0], batched[key][:, i],
+                                          err_msg=f"{key}, instance {i}")
 
 
 @pytest.mark.parametrize("batched", [False, True])

@@ -13,6 +13,8 @@ from cpgflow.runtime import Graph, ParameterError
 from cpgflow.runtime.fileformat import InputSpec
 
 DTYPES = {"f": "float64", "i": "int64", "b": "bool"}
+#: the motor neurons' outputs, the delay line's inputs
+MOTOR_COMMANDS = ("TC_L", "TC_R", "CTr", "FTi_middle", "FTi_outer")
 
 
 def run_block(type_name, params=None, inputs=None, ticks=None, batch=1, mode=None):
@@ -313,7 +315,7 @@ def test_delay_line_buffers_checkpoint_although_updated_in_place(mode):
     g = Graph()
     g.inputs["u"] = InputSpec(dtype="float64")
     g.add("delay", "DelayLine", {"tau": 2, "tau_L": 5},
-          inputs={p: "inputs.u" for p in ("TC_L", "TC_R", "CTr", "FTi_middle", "FTi_outer")})
+          inputs={p: "inputs.u" for p in MOTOR_COMMANDS})
     g.probe("delay.m")
     sim = g.build(mode=mode)
     u = np.random.default_rng(6).uniform(-1, 1, 40)
@@ -347,7 +349,8 @@ def test_joint_mapping_maps_commands_onto_the_joint_windows_in_radians():
     m = np.array([np.full(18, -1.0), np.zeros(18), np.full(18, 1.0), np.full(18, 3.0)])
     out = run_block("JointMapping", {"backbone": 10.0}, {"m": m})
     q = np.degrees(out["q"])
-    windows = {"R1.TC": (0, 50), "L2.TC": (-30, 20), "R3.TC": (-60, -10), "L1.CTr": (45, 75), "R2.FTi": (-130, -120)}
+    windows = {"R1.TC": (0, 50), "L2.TC": (-30, 20), "R3.TC": (-60, -10), "L1.CTr": (45, 75),
+               "R2.FTi": (-130, -120)}
     for name, (lo, hi) in windows.items():
         j = JOINT_NAMES.index(name)
         np.testing.assert_allclose(q[:, j], [lo, (lo + hi) / 2, hi, hi], err_msg=name)
@@ -375,7 +378,7 @@ def test_the_motor_path_walks_a_tripod_at_p_4():
     g.add("vrn_R", "VRN", inputs={"n11": "psn.n11"})
     g.add("motor", "MotorNeurons", inputs={"n10": "psn.n10", "n11": "psn.n11", "vrn_L": "vrn_L.out",
                                            "vrn_R": "vrn_R.out"})
-    g.add("delay", "DelayLine", inputs={p: f"motor.{p}" for p in ("TC_L", "TC_R", "CTr", "FTi_middle", "FTi_outer")})
+    g.add("delay", "DelayLine", inputs={p: f"motor.{p}" for p in MOTOR_COMMANDS})
     g.add("gate", "SwingGate", inputs={"m": "delay.m"})
     g.add("joints", "JointMapping", inputs={"m": "gate.m"})
     g.probe("gate.m", "joints.q")
@@ -400,6 +403,11 @@ def _u(rng, *shape):
     return rng.uniform(-1.0, 1.0, shape)
 
 
+def _periods(rng, choices, T, B):
+    """A period per instance, drawn from ``choices``, held for 25 ticks at a time."""
+    return np.repeat(rng.choice(choices, (T // 25, B)), 25, axis=0)
+
+
 CASES = {
     "SensorScale": ({"in_range": [0, 10], "out_range": [-1, 1]}, lambda r, T, B: {"x": 6 * _u(r, T, B) + 5}),
     "HysteresisNeuron": ({}, lambda r, T, B: {"s": _u(r, T, B)}),
@@ -408,15 +416,15 @@ CASES = {
     "MinimalRecurrentController": ({}, lambda r, T, B: {"x_L": _u(r, T, B), "x_R": _u(r, T, B)}),
     "PeriodSelector": ({}, lambda r, T, B: {k: (_u(r, T, B) > 0.6).astype(float) for k in TABLE_1}),
     "PostHysteresis": ({}, lambda r, T, B: {"x1": r.uniform(0, 1, (T, B)), "x2": r.uniform(0, 1, (T, B)),
-                                            "p": np.repeat(r.choice([0, 1, 4, 5], (T // 25, B)), 25, axis=0)}),
+                                            "p": _periods(r, [0, 1, 4, 5], T, B)}),
     "PostIntegrator": ({}, lambda r, T, B: {"a1": _u(r, T, B), "a2": _u(r, T, B),
-                                            "p": np.repeat(r.choice([0, 1, 4, 9], (T // 25, B)), 25, axis=0)}),
-    "PSN": ({}, lambda r, T, B: {"c_A": _u(r, T, B), "c_B": _u(r, T, B), "s": (_u(r, T, B) > 0).astype(float)}),
+                                            "p": _periods(r, [0, 1, 4, 9], T, B)}),
+    "PSN": ({}, lambda r, T, B: {"c_A": _u(r, T, B), "c_B": _u(r, T, B),
+                                 "s": (_u(r, T, B) > 0).astype(float)}),
     "VRN": ({}, lambda r, T, B: {"n11": _u(r, T, B), "u": _u(r, T, B)}),
     "Orienting": ({}, lambda r, T, B: {k: _u(r, T, B) for k in ("IR1", "IR2", "IR3", "IR4", "LDR1", "LDR2")}),
     "MotorNeurons": ({}, lambda r, T, B: {k: _u(r, T, B) for k in ("n10", "n11", "vrn_L", "vrn_R")}),
-    "DelayLine": ({"tau": 5, "tau_L": 11}, lambda r, T, B: {k: _u(r, T, B) for k in
-                                                           ("TC_L", "TC_R", "CTr", "FTi_middle", "FTi_outer")}),
+    "DelayLine": ({"tau": 5, "tau_L": 11}, lambda r, T, B: {k: _u(r, T, B) for k in MOTOR_COMMANDS}),
     "SwingGate": ({}, lambda r, T, B: {"m": _u(r, T, B, 18)}),
     "JointMapping": ({}, lambda r, T, B: {"m": 1.2 * _u(r, T, B, 18)}),
     "UpsideDownReflex": ({}, lambda r, T, B: {"m": _u(r, T, B, 18), "UD": _u(r, T, B)}),
@@ -432,4 +440,5 @@ def test_each_block_gives_identical_results_in_single_and_batched_mode(type_name
     for i in range(batch):
         single = run_block(type_name, params, {k: v[:, i] for k, v in inputs.items()}, mode="single")
         for port, rec in single.items():
-            np.testing.assert_array_equal(rec, batched[port][:, i], err_msg=f"{type_name}.{port}, instance {i}")
+            np.testing.assert_array_equal(rec, batched[port][:, i],
+                                          err_msg=f"{type_name}.{port}, instance {i}")
