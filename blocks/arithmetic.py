@@ -73,7 +73,7 @@ class Sum(Block):
 
     def configure(self):
         if self.weights is None:
-            self.output = self._plain_sum
+            self.output = self._plain_sum  # type: ignore[method-assign]  # the unweighted sum, bound once
         else:
             self._w = list(self.weights)
 

@@ -135,6 +135,8 @@ class ThresholdDetector(Block):
 
     def configure(self):
         self._dtype = "bool" if self.as_bool else "float64"
+        self._yes: bool | float
+        self._no: bool | float
         self._yes, self._no = (True, False) if self.as_bool else (1.0, 0.0)
         release = self.threshold if self.release is None else self.release
         sign = 1.0 if self.direction == "above" else -1.0

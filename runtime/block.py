@@ -12,25 +12,28 @@ A block *declares* everything before the first tick (after Drake's LeafSystem):
 - ``update(...)``: the next state from this tick's inputs and state (the two-phase update: a
   neuron's output at tick t is its state, computed from the inputs of tick t-1).
 
-``output`` and ``update`` name their arguments after ports and states; the scheduler binds them
-once at build time and calls them positionally. They must not mutate their inputs (a block may
-update its own array states in place). An input value may be a view of the caller's buffer (a
-graph input row, another block's state): a block that keeps an input as state keeps a copy. They are written once for both execution modes: with the
-batch axis (numpy arrays of shape ``(B, *shape)``) and without it (batch 1, plain scalars), so
-index trailing axes with ``...`` and use ``self.m`` for maths (``self.m.tanh``, ``self.m.where``):
-both modes then compute bit-identical values.
+``output`` and ``update`` name their arguments after ports and states (and ``resource``, for a
+block that owns one: :class:`Resource`); the compiler binds them once at build time and calls
+them positionally. They must not mutate their inputs (a block may update its own array states in
+place). An input value may be a view of the caller's buffer (a graph input row, another block's
+state): a block that keeps an input as state keeps a copy. They are written once for both
+execution modes: with the batch axis (numpy arrays of shape ``(B, *shape)``) and without it
+(batch 1, plain scalars), so index trailing axes with ``...`` and use ``self.m`` for maths
+(``self.m.tanh``, ``self.m.where``): both modes then compute bit-identical values.
 """
+
 from __future__ import annotations
 
 import inspect
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Annotated, Any, Callable, ClassVar, Protocol
+from typing import TYPE_CHECKING, Annotated, Any, ClassVar, Protocol
 
 import numpy as np
 from pydantic import BaseModel, BeforeValidator, ConfigDict, ValidationError
 
-from .errors import ParameterError
 from . import mathns
+from .errors import ParameterError
 
 DTYPES = ("float64", "int64", "bool")
 
@@ -62,14 +65,30 @@ class Port:
         return self.dtype + (f"[{','.join(map(str, self.shape))}]" if self.shape else "")
 
 
-def In(name: str, dtype: str = "float64", shape: tuple[int, ...] = (), *, default: Any = None,
-       unit: str | None = None, range: tuple[float, float] | None = None, doc: str = "") -> Port:
+def In(
+    name: str,
+    dtype: str = "float64",
+    shape: tuple[int, ...] = (),
+    *,
+    default: Any = None,
+    unit: str | None = None,
+    range: tuple[float, float] | None = None,
+    doc: str = "",
+) -> Port:
     """Declare an input port."""
     return Port(name, dtype, shape, unit, range, doc, default)
 
 
-def Out(name: str, dtype: str = "float64", shape: tuple[int, ...] = (), *, state: str | None = None,
-        unit: str | None = None, range: tuple[float, float] | None = None, doc: str = "") -> Port:
+def Out(
+    name: str,
+    dtype: str = "float64",
+    shape: tuple[int, ...] = (),
+    *,
+    state: str | None = None,
+    unit: str | None = None,
+    range: tuple[float, float] | None = None,
+    doc: str = "",
+) -> Port:
     """Declare an output port; ``state=`` makes it show a state variable (no feedthrough)."""
     return Port(name, dtype, shape, unit, range, doc, None, state)
 
@@ -155,6 +174,10 @@ class Block:
         self.params = self.validate_params(params)
         self._bind_params()
 
+    if TYPE_CHECKING:
+        # every parameter of ``Params`` is bound as an attribute of the same name (``self.k``)
+        def __getattr__(self, name: str) -> Any: ...
+
     # ----- parameters -------------------------------------------------------------------------
     @classmethod
     def validate_params(cls, params: dict[str, Any]) -> BaseModel:
@@ -171,7 +194,7 @@ class Block:
     def configure(self) -> None:
         """Derive helper attributes from parameters (called after every parameter change)."""
 
-    def with_params(self, **changes: Any) -> "Block":
+    def with_params(self, **changes: Any) -> Block:
         """A new block of the same type with some parameters changed (validated)."""
         merged = {**self.params.model_dump(exclude_unset=True), **changes}
         return type(self)(**merged)
@@ -203,8 +226,9 @@ class Block:
         sig = inspect.signature(self.output)
         if any(p.kind is p.VAR_POSITIONAL for p in sig.parameters.values()):
             bound = {n for n in sig.parameters if n in names}
-            return bound | {p.name for p in self.input_ports()
-                            if p.name not in {s.name for s in self.state_vars()}}
+            return bound | {
+                p.name for p in self.input_ports() if p.name not in {s.name for s in self.state_vars()}
+            }
         return {n for n in sig.parameters if n in names}
 
     def computed_outputs(self) -> tuple[Port, ...]:
@@ -286,7 +310,7 @@ def format_validation(type_name: str, exc: ValidationError, given: dict[str, Any
         if err["type"] == "extra_forbidden":
             lines.append(f"{type_name} has no parameter '{loc}'")
             continue
-        got = given.get(err["loc"][0], None) if err["loc"] else None
+        got = given.get(str(err["loc"][0]), None) if err["loc"] else None
         msg = err["msg"]
         lines.append(f"{type_name} parameter '{loc}': {msg}" + (f" (got {got!r})" if got is not None else ""))
     return "; ".join(lines)
@@ -295,7 +319,7 @@ def format_validation(type_name: str, exc: ValidationError, given: dict[str, Any
 def call_plan(fn: Callable, ports: list[str], states: list[str], what: str) -> list[tuple[str, str]]:
     """Bind a block method's arguments to ('in', port) / ('state', name), positional order."""
     sig = inspect.signature(fn)
-    plan = []
+    plan: list[tuple[str, str]] = []
     for name, prm in sig.parameters.items():
         if prm.kind is prm.VAR_POSITIONAL:
             taken = {n for _, n in plan}
@@ -309,6 +333,8 @@ def call_plan(fn: Callable, ports: list[str], states: list[str], what: str) -> l
         elif prm.default is not prm.empty:
             continue
         else:
-            raise TypeError(f"{what}: argument '{name}' is neither an input port ({ports}), "
-                            f"a state ({states}) nor '{RESOURCE_ARG}'")
+            raise TypeError(
+                f"{what}: argument '{name}' is neither an input port ({ports}), "
+                f"a state ({states}) nor '{RESOURCE_ARG}'"
+            )
     return plan

@@ -5,11 +5,12 @@ its own the same way), and only the one being run is imported.
 Bad input (a graph file, a parameter, an input file) prints ``file:line:col: message`` and
 exits with 2, without a traceback.
 """
+
 from __future__ import annotations
 
 import argparse
 import sys
-from typing import Sequence
+from collections.abc import Sequence
 
 from .errors import CpgflowError
 from .plugins import COMMANDS, declared
@@ -28,9 +29,11 @@ def _wanted(argv: Sequence[str]) -> str | None:
 def build_parser(argv: Sequence[str] = ()) -> argparse.ArgumentParser:
     """The parser; of the declared sub-commands, only the one named in ``argv`` is imported (all
     of them when none is named, for ``--help``)."""
-    p = argparse.ArgumentParser(prog="cpgflow", description="Block-diagram dataflow framework for "
-                                                             "neural robot control.")
+    p = argparse.ArgumentParser(
+        prog="cpgflow", description="Block-diagram dataflow framework for neural robot control."
+    )
     from importlib.metadata import PackageNotFoundError, version
+
     try:
         p.add_argument("--version", action="version", version=f"cpgflow {version('cpgflow')}")
     except PackageNotFoundError:  # running from a source tree that is not installed
@@ -63,7 +66,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 130
     except BrokenPipeError:
         return 0
-    except OSError as exc:               # an output folder that cannot be made or written, ...
+    except OSError as exc:  # an output folder that cannot be made or written, ...
         where = f" '{exc.filename}'" if exc.filename else ""
         print(f"error: cannot write{where}: {exc.strerror or exc}", file=sys.stderr)
         return EXIT_BAD_INPUT

@@ -5,14 +5,16 @@ argparse parser and a function running it. Packages add theirs under the entry-p
 ``cpgflow.commands`` (:mod:`cpgflow.runtime.plugins`); ``cpgflow run`` without a graph runs the
 job declared under ``cpgflow.main``.
 """
+
 from __future__ import annotations
 
 import argparse
 import json
 import sys
 import time
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Any, Callable, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -27,13 +29,18 @@ class Command:
 
     name: str
     help: str
-    add_arguments: Callable[[argparse.ArgumentParser], None]
+    add_arguments: Callable[[Any], None]  # an argparse parser or argument group
     run: Callable[[argparse.Namespace], int]
 
 
 def add_set(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--set", action="append", default=[], metavar="BLOCK.PARAM=VALUE",
-                   help="override a parameter (repeatable); VALUE is read as YAML")
+    p.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="BLOCK.PARAM=VALUE",
+        help="override a parameter (repeatable); VALUE is read as YAML",
+    )
 
 
 def add_quiet(p: argparse.ArgumentParser) -> None:
@@ -48,9 +55,12 @@ def load_graph(path: str, sets: Sequence[str] = ()) -> Graph:
 # ----- validate ---------------------------------------------------------------------------------
 def _args_validate(p: argparse.ArgumentParser) -> None:
     p.add_argument("graphs", nargs="+")
-    p.add_argument("--plan", action="store_true",
-                   help="also print the compiled plan (the generated code of one tick, named after "
-                        "the blocks and ports)")
+    p.add_argument(
+        "--plan",
+        action="store_true",
+        help="also print the compiled plan (the generated code of one tick, named after "
+        "the blocks and ports)",
+    )
     add_set(p)
     add_quiet(p)
 
@@ -62,15 +72,18 @@ def _validate(args: argparse.Namespace) -> int:
         flat = load_graph(path, args.set).validate()
         plan = compile_plan(flat)  # algebraic loops and bad block code are errors of the graph too
         n_edges = sum(1 for fb in flat.blocks.values() for s in fb.inputs.values() if s.kind == "block")
-        print(f"{path}: ok ({len(flat.blocks)} blocks, {n_edges} connections, "
-              f"{len(flat.clusters) - 1} subgraphs, {len(flat.inputs)} inputs, {len(flat.outputs)} outputs)")
+        print(
+            f"{path}: ok ({len(flat.blocks)} blocks, {n_edges} connections, "
+            f"{len(flat.clusters) - 1} subgraphs, {len(flat.inputs)} inputs, {len(flat.outputs)} outputs)"
+        )
         if args.plan:
             print(plan.source)
     return 0
 
 
-VALIDATE = Command("validate", "check graph files completely (exit 2 on the first bad one)",
-                   _args_validate, _validate)
+VALIDATE = Command(
+    "validate", "check graph files completely (exit 2 on the first bad one)", _args_validate, _validate
+)
 
 
 # ----- draw ---------------------------------------------------------------------------------------
@@ -104,8 +117,9 @@ def _args_run(p: argparse.ArgumentParser) -> None:
     p.add_argument("graph", nargs="?", help="graph file" + (f"; without one: {job.help}" if job else ""))
     p.add_argument("--ticks", type=int, default=1000)
     p.add_argument("--record", help="save the probed ports to this .npz")
-    p.add_argument("--probe", action="append", default=[], metavar="BLOCK.PORT",
-                   help="record this port too (repeatable)")
+    p.add_argument(
+        "--probe", action="append", default=[], metavar="BLOCK.PORT", help="record this port too (repeatable)"
+    )
     p.add_argument("--input", help=".npz with one array per graph input, shape (ticks, [batch,] ...)")
     p.add_argument("--batch", type=int, default=1, help="independent instances to run at once")
     p.add_argument("--seed", type=int, default=0)
@@ -130,8 +144,9 @@ def _run(args: argparse.Namespace) -> int:
     if args.graph is None:
         job = main_job()
         if job is None:
-            raise CpgflowError("no graph given, and no main job is installed (entry point group "
-                               "'cpgflow.main')")
+            raise CpgflowError(
+                "no graph given, and no main job is installed (entry point group 'cpgflow.main')"
+            )
         return job.run(args)
     graph = load_graph(args.graph, args.set)
     probes = args.probe or None
@@ -145,13 +160,18 @@ def _run(args: argparse.Namespace) -> int:
         except BaseException:
             if args.record and sim.partial is not None and sim.partial.ticks:
                 path = sim.partial.save(args.record)
-                print(f"run stopped at tick {sim.t}; kept the {sim.partial.ticks} ticks recorded "
-                      f"so far in {path}", file=sys.stderr)
+                print(
+                    f"run stopped at tick {sim.t}; kept the {sim.partial.ticks} ticks recorded "
+                    f"so far in {path}",
+                    file=sys.stderr,
+                )
             raise
     elapsed = time.perf_counter() - start
     per_tick = elapsed / max(args.ticks, 1) * 1e6
-    print(f"ran {args.ticks} ticks x {args.batch} instance(s) of '{graph.label}' in {elapsed:.3f} s "
-          f"({per_tick:.2f} us/tick)")
+    print(
+        f"ran {args.ticks} ticks x {args.batch} instance(s) of '{graph.label}' in {elapsed:.3f} s "
+        f"({per_tick:.2f} us/tick)"
+    )
     if args.record:
         path = rec.save(args.record)
         print(f"recorded {', '.join(rec) or 'nothing'} -> {path}")
@@ -164,6 +184,7 @@ RUN = Command("run", "run a graph for N ticks (no graph: the main job)", _args_r
 # ----- schema -------------------------------------------------------------------------------------
 def _schema(args: argparse.Namespace) -> int:
     from .fileformat import json_schema
+
     print(json_schema())
     return 0
 
@@ -185,15 +206,28 @@ def _blocks(args: argparse.Namespace) -> int:
         try:
             info = cls().describe()
         except CpgflowError:
-            info = {"type": name, "doc": (cls.__doc__ or "").strip().splitlines()[0],
-                    "inputs": [], "outputs": [], "states": [], "feedthrough": [],
-                    "note": "ports depend on required parameters"}
+            info = {
+                "type": name,
+                "doc": (cls.__doc__ or "").strip().splitlines()[0],
+                "inputs": [],
+                "outputs": [],
+                "states": [],
+                "feedthrough": [],
+                "note": "ports depend on required parameters",
+            }
         info["module"] = cls.__module__
-        info["params"] = {k: {"type": _type_name(f.annotation),
-                              **({"default": f.get_default(call_default_factory=True)}
-                                 if not f.is_required() else {"required": True}),
-                              **({"doc": f.description} if f.description else {})}
-                          for k, f in cls.Params.model_fields.items()}
+        info["params"] = {
+            k: {
+                "type": _type_name(f.annotation),
+                **(
+                    {"default": f.get_default(call_default_factory=True)}
+                    if not f.is_required()
+                    else {"required": True}
+                ),
+                **({"doc": f.description} if f.description else {}),
+            }
+            for k, f in cls.Params.model_fields.items()
+        }
         rows.append(info)
     if args.json:
         print(json.dumps(rows, indent=2, default=str))
@@ -205,11 +239,21 @@ def _blocks(args: argparse.Namespace) -> int:
         if info.get("note"):
             print(f"  ({info['note']})")
         for label, key in (("inputs", "inputs"), ("outputs", "outputs")):
-            ports = ", ".join(f"{p['name']}: {p['type']}" + (f" [{p['unit']}]" if p.get("unit") else "")
-                              for p in info[key]) or "-"
+            ports = (
+                ", ".join(
+                    f"{p['name']}: {p['type']}" + (f" [{p['unit']}]" if p.get("unit") else "")
+                    for p in info[key]
+                )
+                or "-"
+            )
             print(f"  {label:8s} {ports}")
-        params = ", ".join(f"{k}: {v['type']}" + (f" = {v['default']!r}" if "default" in v else "")
-                           for k, v in info["params"].items()) or "-"
+        params = (
+            ", ".join(
+                f"{k}: {v['type']}" + (f" = {v['default']!r}" if "default" in v else "")
+                for k, v in info["params"].items()
+            )
+            or "-"
+        )
         print(f"  {'params':8s} {params}")
         if info.get("states"):
             print(f"  {'states':8s} {', '.join(info['states'])}")
@@ -221,7 +265,11 @@ def _blocks(args: argparse.Namespace) -> int:
 
 def _type_name(annotation: Any) -> str:
     name = getattr(annotation, "__name__", None)
-    return name if name and not str(annotation).startswith("typing") else str(annotation).replace("typing.", "")
+    return (
+        name if name and not str(annotation).startswith("typing") else str(annotation).replace("typing.", "")
+    )
 
 
-BLOCKS = Command("blocks", "list every registered block type with ports and parameters", _args_blocks, _blocks)
+BLOCKS = Command(
+    "blocks", "list every registered block type with ports and parameters", _args_blocks, _blocks
+)

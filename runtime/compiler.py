@@ -20,6 +20,7 @@ The generated code is meant to be read (``Simulator.source()``, ``cpgflow valida
 each variable is named after its block path and port (``pre_fc1_y``), each line carries a
 comment naming the block and its type, and the lines follow the data flow.
 """
+
 from __future__ import annotations
 
 import copy
@@ -27,8 +28,9 @@ import keyword
 import re
 import warnings
 import zlib
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any, Callable
+from typing import Any
 
 import networkx as nx
 import numpy as np
@@ -57,13 +59,13 @@ class Plan:
     mode: str
     batch: int
     blocks: dict[str, Block]
-    state_keys: list[tuple[str, str]]         # (block, state) per slot of S
-    held_keys: list[tuple[str, str]]          # (block, output) per slot of H (rate > 1)
-    inputs_used: list[str]                    # graph inputs per slot of U
-    probe_sources: dict[str, Source]          # recorded port -> its source, per slot of R
-    resource_keys: list[str]                  # blocks with a resource, per slot of W
-    functions: dict[bool, Callable] = field(default_factory=dict)   # record? -> loop
-    source: str = ""                          # the generated code of the recording loop
+    state_keys: list[tuple[str, str]]  # (block, state) per slot of S
+    held_keys: list[tuple[str, str]]  # (block, output) per slot of H (rate > 1)
+    inputs_used: list[str]  # graph inputs per slot of U
+    probe_sources: dict[str, Source]  # recorded port -> its source, per slot of R
+    resource_keys: list[str]  # blocks with a resource, per slot of W
+    functions: dict[bool, Callable] = field(default_factory=dict)  # record? -> loop
+    source: str = ""  # the generated code of the recording loop
 
     @property
     def probe_keys(self) -> list[str]:
@@ -87,8 +89,9 @@ class _Names:
         return name
 
 
-def compile_plan(flat: FlatGraph, mode: str = "single", batch: int = 1, seed: int = 0,
-                 probes: list[str] | None = None) -> Plan:
+def compile_plan(
+    flat: FlatGraph, mode: str = "single", batch: int = 1, seed: int = 0, probes: list[str] | None = None
+) -> Plan:
     """Compile ``flat`` for ``batch`` instances in ``mode`` ("single" or "batched"); ``probes``
     are recorded besides the graph's own."""
     order = block_order(flat)
@@ -105,8 +108,17 @@ def compile_plan(flat: FlatGraph, mode: str = "single", batch: int = 1, seed: in
             probe_sources[ref] = flat.resolve(ref)
         except GraphError as exc:
             raise GraphError(f"probe '{ref}': {exc.message}") from None
-    plan = Plan(flat, mode, batch, blocks, [], [], [], probe_sources,
-                [n for n, b in blocks.items() if _has_resource(b)])
+    plan = Plan(
+        flat,
+        mode,
+        batch,
+        blocks,
+        [],
+        [],
+        [],
+        probe_sources,
+        [n for n, b in blocks.items() if _has_resource(b)],
+    )
     _check_returns(plan)
     _codegen(plan, order)
     return plan
@@ -118,12 +130,14 @@ def _has_resource(b: Block) -> bool:
 
 def _bind_per_instance(name: str, b: Block, mode: str, batch: int) -> None:
     from .errors import RunError
+
     for pname in b.per_instance_params():
         value = getattr(b, pname)
         if isinstance(value, list):
             if len(value) != batch:
-                raise RunError(f"block '{name}': parameter '{pname}' has {len(value)} values "
-                               f"for a batch of {batch}")
+                raise RunError(
+                    f"block '{name}': parameter '{pname}' has {len(value)} values for a batch of {batch}"
+                )
             setattr(b, pname, value[0] if mode == "single" else np.asarray(value))
     b.configure()
 
@@ -139,14 +153,16 @@ def _check_returns(plan: Plan) -> None:
             continue
         fb = plan.flat.blocks[name]
         try:
-            trial = copy.deepcopy(b)   # a block's update must not touch the real one
+            trial = copy.deepcopy(b)  # a block's update must not touch the real one
             trial.rng = np.random.default_rng(0)
             init = trial.initial_state()
         except Exception:
             continue
         states = {s.name: _internal(init[s.name], plan.mode) for s in trial.state_vars()}
-        zeros = {p: _internal(np.zeros((plan.batch, *port.shape), port.dtype), plan.mode)
-                 for p, port in fb.in_ports.items()}
+        zeros = {
+            p: _internal(np.zeros((plan.batch, *port.shape), port.dtype), plan.mode)
+            for p, port in fb.in_ports.items()
+        }
         checks = [("update", trial.update, len(trial.state_vars()), "state")]
         if trial.computed_outputs():
             checks.insert(0, ("output", trial.output, len(trial.computed_outputs()), "computed output"))
@@ -164,11 +180,17 @@ def _check_returns(plan: Plan) -> None:
                 continue  # zero inputs are not every block's domain; the run will tell
             n_got = len(got) if isinstance(got, tuple) else 1
             if n_got != want:
-                names = (", ".join(p.name for p in trial.computed_outputs()) if what == "output"
-                         else ", ".join(s.name for s in trial.state_vars()))
-                raise GraphError(f"block '{name}' ({b.type_name}): {what}() returns {n_got} "
-                                 f"value{'s' if n_got != 1 else ''}, but the block declares {want} "
-                                 f"{noun}{'s' if want != 1 else ''} ({names})", fb.node.where())
+                names = (
+                    ", ".join(p.name for p in trial.computed_outputs())
+                    if what == "output"
+                    else ", ".join(s.name for s in trial.state_vars())
+                )
+                raise GraphError(
+                    f"block '{name}' ({b.type_name}): {what}() returns {n_got} "
+                    f"value{'s' if n_got != 1 else ''}, but the block declares {want} "
+                    f"{noun}{'s' if want != 1 else ''} ({names})",
+                    fb.node.where(),
+                )
 
 
 def _internal(arr: np.ndarray, mode: str) -> Any:
@@ -182,7 +204,7 @@ def _internal(arr: np.ndarray, mode: str) -> Any:
 # ----- code generation --------------------------------------------------------------------------
 @dataclass
 class _Var:
-    expr: str          # Python expression in the generated code
+    expr: str  # Python expression in the generated code
     port: Port
 
 
@@ -209,7 +231,7 @@ def _codegen(plan: Plan, order: list[str]) -> None:
                 if fb.rate > 1:
                     plan.held_keys.append((name, p.name))
     rvar = {name: ident(name, "resource") for name in plan.resource_keys}
-    in_var: dict[str, tuple[str, str]] = {}   # graph input -> (row variable, column variable)
+    in_var: dict[str, tuple[str, str]] = {}  # graph input -> (row variable, column variable)
 
     def source_expr(src: Source, want: Port, consumer: str, port: str) -> str:
         if src.kind == "block":
@@ -254,11 +276,13 @@ def _codegen(plan: Plan, order: list[str]) -> None:
             continue
         fn_name = ident(name, "output")
         env[fn_name] = b.output
-        outputs += guarded(fb, f"{', '.join(targets)} = {fn_name}({args(fb, b.output, 'output')})",
-                           f"{what[name]}: output")
+        outputs += guarded(
+            fb, f"{', '.join(targets)} = {fn_name}({args(fb, b.output, 'output')})", f"{what[name]}: output"
+        )
 
     # phase 3: probes
-    rec_lines, rec_setup = [], []
+    rec_lines: list[str] = []
+    rec_setup: list[tuple[str, str]] = []
     for key, src in plan.probe_sources.items():
         port = flat.port_of(src)
         expr = source_expr(src, port, "probe", key)
@@ -275,10 +299,14 @@ def _codegen(plan: Plan, order: list[str]) -> None:
     reads: dict[str, set[str]] = {}
     for name in stateful:
         fb = flat.blocks[name]
-        srcs = {fb.inputs[p].name for p in fb.inputs if fb.inputs[p].kind == "block"
-                and flat.blocks[fb.inputs[p].name].out_ports[fb.inputs[p].port].state is not None}
+        srcs = {
+            fb.inputs[p].name
+            for p in fb.inputs
+            if fb.inputs[p].kind == "block"
+            and flat.blocks[fb.inputs[p].name].out_ports[fb.inputs[p].port].state is not None
+        }
         reads[name] = srcs - {name}
-    dep = nx.DiGraph()
+    dep: nx.DiGraph = nx.DiGraph()
     dep.add_nodes_from(stateful)
     for reader, srcs in reads.items():
         for s in srcs:
@@ -301,8 +329,9 @@ def _codegen(plan: Plan, order: list[str]) -> None:
         else:
             tmps = [f"new_{t}" for t in targets]
             updates += guarded(fb, f"{', '.join(tmps)} = {fn_name}({a})", f"{what[name]}: update")
-            assigns += guarded(fb, "; ".join(f"{t} = {n}" for t, n in zip(targets, tmps)),
-                               f"{what[name]}: new state")
+            assigns += guarded(
+                fb, "; ".join(f"{t} = {n}" for t, n in zip(targets, tmps)), f"{what[name]}: new state"
+            )
     updates += assigns
 
     states = [svar[k] for k in plan.state_keys]
@@ -310,9 +339,11 @@ def _codegen(plan: Plan, order: list[str]) -> None:
     needs_t = any(fb.rate > 1 for fb in flat.blocks.values())
 
     def loop_source(record: bool) -> str:
-        src = [f"def _plan(t0, k0, n, S, H, U, R, W):",
-               f"    # {flat.graph.label}: {len(flat.blocks)} blocks, {plan.batch} instance(s), "
-               f"{plan.mode} mode"]
+        src = [
+            "def _plan(t0, k0, n, S, H, U, R, W):",
+            f"    # {flat.graph.label}: {len(flat.blocks)} blocks, {plan.batch} instance(s), "
+            f"{plan.mode} mode",
+        ]
         if states:
             src.append(f"    {', '.join(states)}, = S")
         if held:
@@ -328,9 +359,11 @@ def _codegen(plan: Plan, order: list[str]) -> None:
             src.append("        t = t0 + k")
         for name in plan.inputs_used:
             src.append(f"        {in_var[name][0]} = {in_var[name][1]}[k]")
-        body = ((["# outputs, in data-flow order"] + outputs if outputs else [])
-                + (["# probes: the values of tick t"] + rec_lines if record and rec_lines else [])
-                + (["# state updates from the inputs of tick t"] + updates if updates else []))
+        body = (
+            (["# outputs, in data-flow order"] + outputs if outputs else [])
+            + (["# probes: the values of tick t"] + rec_lines if record and rec_lines else [])
+            + (["# state updates from the inputs of tick t"] + updates if updates else [])
+        )
         src += ["        " + ln for ln in body] or ["        pass"]
         if states:
             src.append(f"    S[:] = [{', '.join(states)}]")

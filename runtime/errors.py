@@ -1,6 +1,8 @@
 """Errors a user can act on: each names where (file:line:col, block, port) and what was expected."""
+
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 
@@ -48,8 +50,8 @@ class RunError(CpgflowError):
 class ErrorList(GraphError):
     """Several independent problems found in one pass; printed one per line."""
 
-    def __init__(self, errors: list[CpgflowError]):
-        self.errors = errors
+    def __init__(self, errors: Sequence[CpgflowError]):
+        self.errors = list(errors)
         super().__init__("\n".join(str(e) for e in errors))
 
     def __str__(self) -> str:

@@ -12,6 +12,7 @@ input of the graph itself)::
       gain:  {type: Gain, params: {k: 1.5}, inputs: {u: neuron.y}}
     probes: [neuron.y]
 """
+
 from __future__ import annotations
 
 import json
@@ -31,7 +32,8 @@ class InputSpec(BaseModel):
 
     model_config = ConfigDict(extra="forbid")
     dtype: Literal["float64", "int64", "bool"] | None = Field(
-        None, description="float64, int64 or bool; inferred from consumers if omitted")
+        None, description="float64, int64 or bool; inferred from consumers if omitted"
+    )
     shape: list[int] | None = Field(None, description="per-instance shape; inferred if omitted")
     default: Any = Field(None, description="value used when nothing drives this input")
     unit: str | None = None
@@ -43,15 +45,24 @@ class BlockSpec(BaseModel):
 
     model_config = ConfigDict(extra="forbid")
     type: str | None = Field(None, description="registered block type, or 'package.module:Class'")
-    graph: str | None = Field(None, description="subgraph file, relative to this file or shipped with cpgflow")
-    params: dict[str, Any] = Field(default_factory=dict,
-                                   description="parameters; for a subgraph, 'member.param' overrides")
-    inputs: dict[str, str] = Field(default_factory=dict,
-                                   description="input port -> source 'block.port' or 'inputs.NAME'; "
-                                   "'*' -> a block name (or 'inputs'): every other input from the "
-                                   "same-named output of that block")
-    rate: int | None = Field(None, ge=1, description="update every `rate` ticks of the base clock and hold "
-                                                    "the outputs between; default: the block type's rate (1)")
+    graph: str | None = Field(
+        None, description="subgraph file, relative to this file or shipped with cpgflow"
+    )
+    params: dict[str, Any] = Field(
+        default_factory=dict, description="parameters; for a subgraph, 'member.param' overrides"
+    )
+    inputs: dict[str, str] = Field(
+        default_factory=dict,
+        description="input port -> source 'block.port' or 'inputs.NAME'; "
+        "'*' -> a block name (or 'inputs'): every other input from the "
+        "same-named output of that block",
+    )
+    rate: int | None = Field(
+        None,
+        ge=1,
+        description="update every `rate` ticks of the base clock and hold "
+        "the outputs between; default: the block type's rate (1)",
+    )
     doc: str | None = None
 
     @model_validator(mode="after")
@@ -64,11 +75,14 @@ class BlockSpec(BaseModel):
     @classmethod
     def _refs(cls, v: dict[str, str]) -> dict[str, str]:
         import re
+
         for port, ref in v.items():
             if port == ALL_INPUTS:
                 if not isinstance(ref, str) or not re.match(NAME_PATTERN, ref):
-                    raise ValueError(f"input '*': connects every other input to the same-named output "
-                                     f"of one block: name the block (or 'inputs'), got {ref!r}")
+                    raise ValueError(
+                        f"input '*': connects every other input to the same-named output "
+                        f"of one block: name the block (or 'inputs'), got {ref!r}"
+                    )
                 continue
             if not isinstance(ref, str) or not re.match(REF_PATTERN, ref):
                 raise ValueError(f"input '{port}': source must be 'block.port' or 'inputs.NAME', got {ref!r}")
@@ -79,8 +93,11 @@ class GraphSpec(BaseModel):
     """A cpgflow graph file."""
 
     model_config = ConfigDict(extra="forbid", title="cpgflow graph")
-    extends: str | None = Field(None, description="start from this graph file: a block of the same "
-                                "name replaces the base's, inputs/outputs are merged, probes added")
+    extends: str | None = Field(
+        None,
+        description="start from this graph file: a block of the same "
+        "name replaces the base's, inputs/outputs are merged, probes added",
+    )
     remove: list[str] = Field(default_factory=list, description="with extends: base blocks to drop")
     name: str | None = None
     doc: str | None = None
@@ -88,8 +105,9 @@ class GraphSpec(BaseModel):
     inputs: dict[str, InputSpec | None] = Field(default_factory=dict)
     outputs: dict[str, str] = Field(default_factory=dict, description="exposed output -> 'block.port'")
     blocks: dict[str, BlockSpec] = Field(default_factory=dict)
-    probes: list[str] = Field(default_factory=list,
-                              description="ports to record, 'block.port'; 'block.*' records every output")
+    probes: list[str] = Field(
+        default_factory=list, description="ports to record, 'block.port'; 'block.*' records every output"
+    )
 
 
 def json_schema() -> str:

@@ -3,14 +3,16 @@
 A crash, a full disk or Ctrl-C in the middle of a write leaves either the old file or the new
 one, never half of each.
 """
+
 from __future__ import annotations
 
 import csv
 import io
 import os
 import tempfile
+from collections.abc import Iterable, Sequence
 from pathlib import Path
-from typing import Any, Iterable, Sequence
+from typing import Any
 
 
 def write_atomic(path: str | os.PathLike, data: bytes | str) -> None:

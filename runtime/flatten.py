@@ -4,6 +4,7 @@ Everything that can be wrong with a graph is found here, before the first tick: 
 types and ports, bad parameter values, unconnected required inputs, dtype and shape mismatches.
 Subgraph members get dotted names ('post.hyst'); their ports are probed as 'post.hyst.a'.
 """
+
 from __future__ import annotations
 
 import math
@@ -81,8 +82,15 @@ def _const_port(value: Any) -> Port:
 class _Scope:
     """One graph (top level or a subgraph instance) while flattening."""
 
-    def __init__(self, graph: Graph, prefix: str, bindings: dict[str, Source | None] | None,
-                 node: Node | None, flat: "FlatGraph", errors: list):
+    def __init__(
+        self,
+        graph: Graph,
+        prefix: str,
+        bindings: dict[str, Source | None] | None,
+        node: Node | None,
+        flat: FlatGraph,
+        errors: list,
+    ):
         self.graph, self.prefix, self.bindings, self.node = graph, prefix, bindings, node
         self.flat, self.errors = flat, errors
         self.subscopes: dict[str, _Scope] = {}
@@ -97,7 +105,9 @@ class _Scope:
         if head == "inputs":
             if self.bindings is None:  # top level: fed by run(inputs=...)
                 if port not in self.graph.inputs:
-                    raise GraphError(f"'{ref}': graph has no input '{port}' (declare it under 'inputs:')", where)
+                    raise GraphError(
+                        f"'{ref}': graph has no input '{port}' (declare it under 'inputs:')", where
+                    )
                 return Source("input", port)
             if port not in self.graph.inputs:
                 raise GraphError(f"'{ref}': subgraph '{self.graph.label}' declares no input '{port}'", where)
@@ -107,6 +117,7 @@ class _Scope:
             return bound
         if head not in self.graph.nodes:
             import difflib
+
             close = difflib.get_close_matches(head, list(self.graph.nodes), n=1)
             hint = f" — did you mean '{close[0]}'?" if close else ""
             raise GraphError(f"'{ref}': no block named '{head}'{hint}", where)
@@ -114,16 +125,23 @@ class _Scope:
         if node.is_subgraph:
             sub = self.subscopes[head]
             if port not in sub.graph.outputs:
-                raise GraphError(f"'{ref}': subgraph '{head}' exposes no output '{port}' "
-                                 f"(it has {sorted(sub.graph.outputs)})", where)
-            return sub.resolve(sub.graph.outputs[port], sub.graph.pos.at(("outputs", port))
-                               if sub.graph.pos else None)
+                raise GraphError(
+                    f"'{ref}': subgraph '{head}' exposes no output '{port}' "
+                    f"(it has {sorted(sub.graph.outputs)})",
+                    where,
+                )
+            return sub.resolve(
+                sub.graph.outputs[port], sub.graph.pos.at(("outputs", port)) if sub.graph.pos else None
+            )
         fb = self.flat.blocks.get(self.full(head))
         if fb is None:  # the block itself failed to build; its error is already reported
             raise _Skip()
         if port not in fb.out_ports:
-            raise GraphError(f"'{ref}': {fb.block.type_name} block '{fb.name}' has no output '{port}' "
-                             f"(outputs: {', '.join(fb.out_ports) or 'none'})", where)
+            raise GraphError(
+                f"'{ref}': {fb.block.type_name} block '{fb.name}' has no output '{port}' "
+                f"(outputs: {', '.join(fb.out_ports) or 'none'})",
+                where,
+            )
         return Source("block", fb.name, port)
 
     def resolve_dotted(self, ref: str, where: Location | None) -> Source:
@@ -167,8 +185,12 @@ def _instantiate(scope: _Scope, overrides: dict[str, tuple[Any, Location | None]
     for key, val in overrides.items():
         member, _, rest = key.partition(".")
         if member not in g.nodes or not rest:
-            errors.append(GraphError(f"parameter override '{scope.prefix}{key}': subgraph "
-                                     f"'{g.label}' has no block '{member}'", val[1]))
+            errors.append(
+                GraphError(
+                    f"parameter override '{scope.prefix}{key}': subgraph '{g.label}' has no block '{member}'",
+                    val[1],
+                )
+            )
             continue
         mine.setdefault(member, {})[rest] = val
     for name, node in g.nodes.items():
@@ -176,9 +198,10 @@ def _instantiate(scope: _Scope, overrides: dict[str, tuple[Any, Location | None]
         if node.is_subgraph:
             sub_ov = {k: (v, node.where("params", k)) for k, v in node.params.items()}
             sub_ov.update(ov)
-            sub = _Scope(node.graph, scope.full(name) + ".", {}, node, scope.flat, errors)
+            sub = _Scope(node.subgraph, scope.full(name) + ".", {}, node, scope.flat, errors)
+            assert sub.bindings is not None
             scope.subscopes[name] = sub
-            scope.flat.clusters[sub.prefix[:-1]] = f"{name} ({node.graph.label})"
+            scope.flat.clusters[sub.prefix[:-1]] = f"{name} ({node.subgraph.label})"
             _instantiate(sub, sub_ov, errors)
             continue
         try:
@@ -201,7 +224,7 @@ def _instantiate(scope: _Scope, overrides: dict[str, tuple[Any, Location | None]
         scope.flat.blocks[fb.name] = fb
 
 
-def _tick_seconds(graph: "Graph", flat: FlatGraph, errors: list) -> float | None:
+def _tick_seconds(graph: Graph, flat: FlatGraph, errors: list) -> float | None:
     """The graph's seconds per tick: derived from the blocks that demand one (a robot's control
     step), checked against the graph's own ``dt`` if it gives one."""
     dt, by = graph.dt, None
@@ -214,10 +237,13 @@ def _tick_seconds(graph: "Graph", flat: FlatGraph, errors: list) -> float | None
             dt, by = want, name
         elif not math.isclose(want, dt, rel_tol=1e-9, abs_tol=0.0):
             given = f"block '{by}' demands {dt!r} s" if by else f"dt is {dt!r} s"
-            errors.append(GraphError(
-                f"{given} per tick, but {fb.block.type_name} block '{name}' runs at {want!r} s per "
-                f"tick; {'drop dt: it is derived from the block' if by is None else 'make them agree'}",
-                where or fb.node.where()))
+            errors.append(
+                GraphError(
+                    f"{given} per tick, but {fb.block.type_name} block '{name}' runs at {want!r} s per "
+                    f"tick; {'drop dt: it is derived from the block' if by is None else 'make them agree'}",
+                    where or fb.node.where(),
+                )
+            )
     return dt
 
 
@@ -240,7 +266,7 @@ def _infer_top_inputs(top: _Scope, flat: FlatGraph) -> None:
 def _first_consumer(scope: _Scope, input_name: str, flat: FlatGraph) -> Port | None:
     for name, node in scope.graph.nodes.items():
         if node.is_subgraph:
-            ports = list(node.graph.inputs)
+            ports = list(node.subgraph.inputs)
         else:
             fb = flat.blocks.get(scope.full(name))
             ports = list(fb.in_ports) if fb is not None else []
@@ -266,12 +292,14 @@ def _outputs_of(scope: _Scope, name: str) -> list[str] | None:
     if node is None:
         return None
     if node.is_subgraph:
-        return list(node.graph.outputs)
+        return list(node.subgraph.outputs)
     fb = scope.flat.blocks.get(scope.full(name))
     return list(fb.out_ports) if fb is not None else []
 
 
-def _connections(scope: _Scope, name: str, node: Node, ports: list[str], errors: list | None) -> dict[str, str]:
+def _connections(
+    scope: _Scope, name: str, node: Node, ports: list[str], errors: list | None
+) -> dict[str, str]:
     """``node.inputs`` with a ``"*": src`` entry expanded: every port in ``ports`` not connected
     explicitly reads the same-named output of ``src``."""
     explicit = {p: r for p, r in node.inputs.items() if p != ALL}
@@ -283,6 +311,7 @@ def _connections(scope: _Scope, name: str, node: Node, ports: list[str], errors:
     if outs is None:
         if errors is not None:
             import difflib
+
             close = difflib.get_close_matches(src, [*scope.graph.nodes, "inputs"], n=1)
             hint = f" — did you mean '{close[0]}'?" if close else ""
             errors.append(GraphError(f"{scope.full(name)}: inputs '*': no block named '{src}'{hint}", where))
@@ -290,9 +319,12 @@ def _connections(scope: _Scope, name: str, node: Node, ports: list[str], errors:
     remaining = [p for p in ports if p not in explicit]
     matched = {p: f"{src}.{p}" for p in remaining if p in outs}
     if not matched and errors is not None:
-        why = (f"every input of '{name}' is connected explicitly" if not remaining else
-               f"no remaining input of '{name}' ({', '.join(remaining)}) is named like an output of "
-               f"'{src}' ({', '.join(outs) or 'none'})")
+        why = (
+            f"every input of '{name}' is connected explicitly"
+            if not remaining
+            else f"no remaining input of '{name}' ({', '.join(remaining)}) is named like an output of "
+            f"'{src}' ({', '.join(outs) or 'none'})"
+        )
         errors.append(GraphError(f"{scope.full(name)}: inputs '*' connects nothing: {why}", where))
     return {**explicit, **matched}
 
@@ -302,25 +334,35 @@ def _wire(scope: _Scope, errors: list) -> None:
     for name, node in g.nodes.items():
         if node.is_subgraph:
             sub = scope.subscopes[name]
+            bindings = sub.bindings
+            assert bindings is not None  # a subgraph's inputs are bound by its parent
             for port, ref in _connections(scope, name, node, list(sub.graph.inputs), errors).items():
                 where = node.where("inputs", port)
                 if port not in sub.graph.inputs:
-                    errors.append(GraphError(f"{scope.full(name)}.{port}: subgraph '{sub.graph.label}' "
-                                             f"has no input '{port}' (inputs: {', '.join(sub.graph.inputs) or 'none'})",
-                                             node.where("inputs", port, key=True)))
+                    errors.append(
+                        GraphError(
+                            f"{scope.full(name)}.{port}: subgraph '{sub.graph.label}' "
+                            f"has no input '{port}' (inputs: {', '.join(sub.graph.inputs) or 'none'})",
+                            node.where("inputs", port, key=True),
+                        )
+                    )
                     continue
                 try:
-                    sub.bindings[port] = scope.resolve(ref, where)
+                    bindings[port] = scope.resolve(ref, where)
                 except GraphError as exc:
                     errors.append(exc)
                 except _Unbound as ub:
-                    errors.append(GraphError(f"{scope.full(name)}.{port} is driven by inputs.{ub.name}, "
-                                             f"which nothing drives", where))
+                    errors.append(
+                        GraphError(
+                            f"{scope.full(name)}.{port} is driven by inputs.{ub.name}, which nothing drives",
+                            where,
+                        )
+                    )
                 except _Skip:
                     pass
             for iname, spec in sub.graph.inputs.items():
-                if iname not in sub.bindings and spec.default is not None:
-                    sub.bindings[iname] = Source("const", value=spec.default)
+                if iname not in bindings and spec.default is not None:
+                    bindings[iname] = Source("const", value=spec.default)
             _wire(sub, errors)
             continue
         fb = flat.blocks.get(scope.full(name))
@@ -330,11 +372,19 @@ def _wire(scope: _Scope, errors: list) -> None:
         for port, ref in connections.items():
             if port not in fb.in_ports:
                 import difflib
+
                 close = difflib.get_close_matches(port, list(fb.in_ports), n=1)
-                hint = f" — did you mean '{close[0]}'?" if close else \
-                    f" (inputs: {', '.join(fb.in_ports) or 'none'})"
-                errors.append(GraphError(f"{fb.block.type_name} block '{fb.name}' has no input '{port}'{hint}",
-                                         node.where("inputs", port, key=True)))
+                hint = (
+                    f" — did you mean '{close[0]}'?"
+                    if close
+                    else f" (inputs: {', '.join(fb.in_ports) or 'none'})"
+                )
+                errors.append(
+                    GraphError(
+                        f"{fb.block.type_name} block '{fb.name}' has no input '{port}'{hint}",
+                        node.where("inputs", port, key=True),
+                    )
+                )
                 continue
             where = node.where("inputs", port)
             try:
@@ -345,10 +395,13 @@ def _wire(scope: _Scope, errors: list) -> None:
             except _Unbound as ub:
                 if fb.in_ports[port].required:
                     owner = scope.node
-                    errors.append(GraphError(
-                        f"required input {fb.name}.{port} is not connected: it reads "
-                        f"inputs.{ub.name} of subgraph '{scope.prefix[:-1]}', which nothing drives",
-                        owner.where() if owner else where))
+                    errors.append(
+                        GraphError(
+                            f"required input {fb.name}.{port} is not connected: it reads "
+                            f"inputs.{ub.name} of subgraph '{scope.prefix[:-1]}', which nothing drives",
+                            owner.where() if owner else where,
+                        )
+                    )
                 continue
             except _Skip:
                 continue
@@ -361,9 +414,13 @@ def _wire(scope: _Scope, errors: list) -> None:
             if port in fb.inputs:
                 continue
             if p.required and port not in connections:
-                errors.append(GraphError(f"required input {fb.name}.{port} ({p.type_str}"
-                                         f"{', ' + p.doc if p.doc else ''}) is not connected",
-                                         node.where()))
+                errors.append(
+                    GraphError(
+                        f"required input {fb.name}.{port} ({p.type_str}"
+                        f"{', ' + p.doc if p.doc else ''}) is not connected",
+                        node.where(),
+                    )
+                )
             elif not p.required:
                 fb.inputs[port] = Source("const", value=p.default)
 
@@ -386,7 +443,7 @@ def _exposed(top: _Scope, flat: FlatGraph, errors: list) -> None:
         where = g.pos.at(("outputs", name)) if g.pos else None
         try:
             flat.outputs[name] = top.resolve(ref, where)
-        except (GraphError,) as exc:
+        except GraphError as exc:
             errors.append(exc)
     _collect_probes(top, flat, errors)
 

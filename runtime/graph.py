@@ -4,25 +4,27 @@ A :class:`Graph` is a model, not a simulator (after Nengo): editing it is cheap 
 ``build()`` compiles it into a :class:`~cpgflow.runtime.simulator.Simulator`. It round-trips with
 YAML: ``Graph.load(path).save(path2)`` writes the same graph back.
 """
+
 from __future__ import annotations
 
 import copy
 import re
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 from pydantic import ValidationError
 
 from .block import Block
-from .nodes import ALL, Node, parse_ref, source_block
 from .errors import GraphError, Location
 from .fileformat import NAME_PATTERN, RESERVED, GraphSpec, InputSpec
+from .files import write_atomic
+from .flatten import FlatGraph, flatten
+from .nodes import ALL, Node, parse_ref, source_block
 from .plugins import find_graph, is_shipped
 from .registry import resolve, type_path
 from .simulator import Simulator
-from .files import write_atomic
-from .flatten import FlatGraph, flatten
 from .yamlio import Positions, dump_yaml, load_yaml, load_yaml_file
+
 
 class Graph:
     """A block diagram. Build it in code or load it from YAML; ``build()`` to run it."""
@@ -40,7 +42,7 @@ class Graph:
 
     # ----- loading ----------------------------------------------------------------------------
     @classmethod
-    def load(cls, path: str | Path) -> "Graph":
+    def load(cls, path: str | Path) -> Graph:
         """Load a graph file; a bare name like ``amos_wd06.yaml`` also finds the shipped graphs."""
         p = Path(path)
         if not p.exists() and not p.is_absolute():
@@ -49,12 +51,12 @@ class Graph:
         return cls.from_data(data, pos, p)
 
     @classmethod
-    def from_yaml(cls, text: str, file: str = "<string>", base: Path | None = None) -> "Graph":
+    def from_yaml(cls, text: str, file: str = "<string>", base: Path | None = None) -> Graph:
         data, pos = load_yaml(text, file)
         return cls.from_data(data, pos, (base or Path.cwd()) / file)
 
     @classmethod
-    def from_data(cls, data: Any, pos: Positions, path: Path, _stack: tuple = ()) -> "Graph":
+    def from_data(cls, data: Any, pos: Positions, path: Path, _stack: tuple = ()) -> Graph:
         if not isinstance(data, dict):
             raise GraphError("a graph file must be a mapping with 'blocks:'", pos.at(()))
         try:
@@ -68,12 +70,14 @@ class Graph:
             g.dt = spec.dt if spec.dt is not None else g.dt
             for i, name in enumerate(spec.remove):
                 if name not in g.nodes:
-                    raise GraphError(f"remove: base graph '{g.label}' has no block '{name}'",
-                                     pos.at(("remove", i)))
+                    raise GraphError(
+                        f"remove: base graph '{g.label}' has no block '{name}'", pos.at(("remove", i))
+                    )
                 del g.nodes[name]
         elif spec.remove:
-            raise GraphError("'remove' needs 'extends' (a base graph to remove blocks from)",
-                             pos.at(("remove",), key=True))
+            raise GraphError(
+                "'remove' needs 'extends' (a base graph to remove blocks from)", pos.at(("remove",), key=True)
+            )
         else:
             g = cls(spec.name, spec.doc, spec.dt)
         g.source, g.pos = path, pos
@@ -82,8 +86,16 @@ class Graph:
             g.inputs[name] = ispec or InputSpec()
         for name, bspec in spec.blocks.items():
             _check_name(name, pos.at(("blocks", name), key=True), "block")
-            node = Node(name, bspec.type, dict(bspec.params), dict(bspec.inputs), bspec.rate,
-                        bspec.doc, pos=pos, path=("blocks", name))
+            node = Node(
+                name,
+                bspec.type,
+                dict(bspec.params),
+                dict(bspec.inputs),
+                bspec.rate,
+                bspec.doc,
+                pos=pos,
+                path=("blocks", name),
+            )
             if bspec.graph is not None:
                 node.graph_file = bspec.graph
                 node.graph = _load_graph_file(bspec.graph, path, node.where("graph"), stack)
@@ -93,8 +105,15 @@ class Graph:
         return g
 
     # ----- editing ----------------------------------------------------------------------------
-    def add(self, name: str, block: str | type[Block] | Block, params: dict[str, Any] | None = None,
-            inputs: dict[str, str] | None = None, rate: int | None = None, doc: str | None = None) -> "Graph":
+    def add(
+        self,
+        name: str,
+        block: str | type[Block] | Block,
+        params: dict[str, Any] | None = None,
+        inputs: dict[str, str] | None = None,
+        rate: int | None = None,
+        doc: str | None = None,
+    ) -> Graph:
         """Add a block by type name, class or instance; ``inputs`` maps port -> 'src.port'."""
         _check_name(name, None, "block")
         if name in self.nodes:
@@ -107,8 +126,15 @@ class Graph:
         self.nodes[name] = node
         return self
 
-    def add_input(self, name: str, dtype: str | None = None, shape: list[int] | None = None,
-                  default: Any = None, unit: str | None = None, doc: str | None = None) -> "Graph":
+    def add_input(
+        self,
+        name: str,
+        dtype: Literal["float64", "int64", "bool"] | None = None,
+        shape: list[int] | None = None,
+        default: Any = None,
+        unit: str | None = None,
+        doc: str | None = None,
+    ) -> Graph:
         """Declare an input of the graph itself; blocks read it as 'inputs.NAME'."""
         _check_name(name, None, "graph input")
         if name in self.inputs:
@@ -119,15 +145,20 @@ class Graph:
             raise GraphError(f"graph input '{name}': {exc.errors()[0]['msg']}") from None
         return self
 
-    def add_output(self, name: str, source: str) -> "Graph":
+    def add_output(self, name: str, source: str) -> Graph:
         """Expose 'block.port' as an output of the graph (a port when used as a subgraph)."""
         _check_name(name, None, "graph output")
         parse_ref(source)
         self.outputs[name] = source
         return self
 
-    def add_subgraph(self, name: str, graph: "Graph | str | Path", params: dict[str, Any] | None = None,
-                     inputs: dict[str, str] | None = None) -> "Graph":
+    def add_subgraph(
+        self,
+        name: str,
+        graph: Graph | str | Path,
+        params: dict[str, Any] | None = None,
+        inputs: dict[str, str] | None = None,
+    ) -> Graph:
         """Use another graph as a block; its exposed inputs and outputs become its ports."""
         _check_name(name, None, "block")
         if name in self.nodes:
@@ -138,11 +169,12 @@ class Graph:
             graph = Graph.load(graph)
         elif graph.source is not None:
             file = str(graph.source)
-        self.nodes[name] = Node(name, None, dict(params or {}), dict(inputs or {}), None,
-                                graph=graph, graph_file=file)
+        self.nodes[name] = Node(
+            name, None, dict(params or {}), dict(inputs or {}), None, graph=graph, graph_file=file
+        )
         return self
 
-    def remove(self, name: str) -> "Graph":
+    def remove(self, name: str) -> Graph:
         """Remove a block and every connection to or from it."""
         self._node(name)
         del self.nodes[name]
@@ -154,7 +186,7 @@ class Graph:
         self.probes = [p for p in self.probes if not p.startswith(name + ".")]
         return self
 
-    def connect(self, src: str, dst: str) -> "Graph":
+    def connect(self, src: str, dst: str) -> Graph:
         """Connect output ``src`` ('block.port' or 'inputs.NAME') to input ``dst`` ('block.port')."""
         node_name, port = parse_ref(dst)
         src_node, _ = parse_ref(src)
@@ -166,7 +198,7 @@ class Graph:
         node.inputs[port] = src
         return self
 
-    def disconnect(self, dst: str) -> "Graph":
+    def disconnect(self, dst: str) -> Graph:
         node_name, port = parse_ref(dst)
         node = self._node(node_name)
         if port not in node.inputs:
@@ -174,14 +206,14 @@ class Graph:
         del node.inputs[port]
         return self
 
-    def set_param(self, target: str, value: Any) -> "Graph":
+    def set_param(self, target: str, value: Any) -> Graph:
         """Set 'block.param' (or 'sub.block.param' inside a subgraph, kept as an override)."""
         node_name, _, rest = target.partition(".")
         if not rest:
             raise GraphError(f"'{target}' is not 'block.param'")
         node = self._node(node_name)
         if node.is_subgraph:
-            node.graph.find_block(rest.rpartition(".")[0])  # raises on unknown member
+            node.subgraph.find_block(rest.rpartition(".")[0])  # raises on unknown member
             node.params[rest] = value
             return self
         trial = {**node.params, rest: value}
@@ -189,8 +221,9 @@ class Graph:
         node.params = trial
         return self
 
-    def replace(self, name: str, block: str | type[Block] | Block,
-                params: dict[str, Any] | None = None) -> "Graph":
+    def replace(
+        self, name: str, block: str | type[Block] | Block, params: dict[str, Any] | None = None
+    ) -> Graph:
         """Swap a block for another type with compatible ports; connections are kept."""
         old = self._node(name)
         type_name, params = _type_and_params(block, params)
@@ -201,23 +234,29 @@ class Graph:
         old_block = None if old.is_subgraph else old.block_class()(**old.params)
         for port in old.inputs:
             if port != ALL and port not in new_in:
-                raise GraphError(f"cannot replace '{name}' by {type_name}: it has no input '{port}' "
-                                 f"(driven by {old.inputs[port]}); it has {sorted(new_in)}")
+                raise GraphError(
+                    f"cannot replace '{name}' by {type_name}: it has no input '{port}' "
+                    f"(driven by {old.inputs[port]}); it has {sorted(new_in)}"
+                )
         for consumer, port, ref in self._consumers(name):
             out = parse_ref(ref)[1]
             if out not in new_out:
-                raise GraphError(f"cannot replace '{name}' by {type_name}: it has no output '{out}' "
-                                 f"(read by {consumer}.{port}); it has {sorted(new_out)}")
+                raise GraphError(
+                    f"cannot replace '{name}' by {type_name}: it has no output '{out}' "
+                    f"(read by {consumer}.{port}); it has {sorted(new_out)}"
+                )
             if old_block is not None:
                 was = {p.name: p for p in old_block.output_ports()}.get(out)
                 now = new_out[out]
                 if was is not None and (was.dtype, was.shape) != (now.dtype, now.shape):
-                    raise GraphError(f"cannot replace '{name}' by {type_name}: output '{out}' is "
-                                     f"{now.type_str}, {consumer}.{port} reads {was.type_str}")
+                    raise GraphError(
+                        f"cannot replace '{name}' by {type_name}: output '{out}' is "
+                        f"{now.type_str}, {consumer}.{port} reads {was.type_str}"
+                    )
         self.nodes[name] = new
         return self
 
-    def probe(self, *refs: str) -> "Graph":
+    def probe(self, *refs: str) -> Graph:
         """Record these ports ('block.port', 'sub.block.port') in every run."""
         for ref in refs:
             if ref not in self.probes:
@@ -230,6 +269,7 @@ class Graph:
             return self.nodes[name]
         except KeyError:
             import difflib
+
             close = difflib.get_close_matches(name, list(self.nodes), n=1)
             hint = f" — did you mean '{close[0]}'?" if close else ""
             raise GraphError(f"no block named '{name}' in graph '{self.label}'{hint}") from None
@@ -241,7 +281,7 @@ class Graph:
         if rest:
             if not node.is_subgraph:
                 raise GraphError(f"'{head}' is a block, not a subgraph (in '{path}')")
-            return node.graph.find_block(rest)
+            return node.subgraph.find_block(rest)
         return node
 
     def _consumers(self, name: str):
@@ -254,7 +294,7 @@ class Graph:
     def label(self) -> str:
         return self.name or (self.source.name if self.source else "graph")
 
-    def copy(self) -> "Graph":
+    def copy(self) -> Graph:
         return copy.deepcopy(self)
 
     # ----- saving -----------------------------------------------------------------------------
@@ -299,15 +339,20 @@ class Graph:
         path = Path(path)
         for node in self.nodes.values():
             if node.is_subgraph and node.graph_file is None:
-                raise GraphError(f"subgraph '{node.name}' was built in code: save it to a file "
-                                 f"and add it by path before saving this graph")
+                raise GraphError(
+                    f"subgraph '{node.name}' was built in code: save it to a file "
+                    f"and add it by path before saving this graph"
+                )
         if self.source is not None:
             # keep subgraph references valid relative to the new location
             for node in self.nodes.values():
-                if node.is_subgraph and node.graph.source is not None:
-                    src = Path(node.graph.source).resolve()
-                    if node.graph_file and is_shipped(src, node.graph_file) and \
-                            not (path.parent / node.graph_file).exists():
+                if node.is_subgraph and node.subgraph.source is not None:
+                    src = Path(node.subgraph.source).resolve()
+                    if (
+                        node.graph_file
+                        and is_shipped(src, node.graph_file)
+                        and not (path.parent / node.graph_file).exists()
+                    ):
                         continue  # a shipped graph: its bare name is found from anywhere
                     node.graph_file = _relpath(src, path.parent)
         write_atomic(path, self.to_yaml())
@@ -318,8 +363,9 @@ class Graph:
         """Check the whole graph (types, ports, parameters); return its flat form."""
         return flatten(self)
 
-    def build(self, batch: int = 1, seed: int = 0, mode: str | None = None,
-              probes: list[str] | None = None) -> Simulator:
+    def build(
+        self, batch: int = 1, seed: int = 0, mode: str | None = None, probes: list[str] | None = None
+    ) -> Simulator:
         """Compile into a simulator running ``batch`` independent instances. The simulator runs
         its own copy of this graph: editing either afterwards does not change the other."""
         return Simulator(self, batch=batch, seed=seed, mode=mode, probes=probes)
@@ -327,10 +373,12 @@ class Graph:
     def draw(self, path: str | Path) -> Path:
         """Write the wiring diagram; the format follows the suffix (.svg .png .dot .mmd)."""
         from .draw import draw
+
         return draw(self, path)
 
     def _repr_svg_(self) -> str:
         from .draw import to_svg
+
         return to_svg(self)
 
     def __repr__(self) -> str:
@@ -339,6 +387,7 @@ class Graph:
 
 def _relpath(target: Path, base: Path) -> str:
     import os
+
     try:
         return os.path.relpath(Path(target).resolve(), Path(base).resolve())
     except ValueError:
@@ -347,6 +396,7 @@ def _relpath(target: Path, base: Path) -> str:
 
 def _plain(value: Any) -> Any:
     import numpy as np
+
     if isinstance(value, dict):
         return {k: _plain(v) for k, v in value.items()}
     if isinstance(value, (list, tuple)):
@@ -395,12 +445,14 @@ def _load_graph_file(file: str, including: Path, where: Location | None, stack: 
                 raise GraphError(f"graph include cycle: {chain}", where)
             data, pos = load_yaml_file(cand)
             return Graph.from_data(data, pos, cand, stack)
-    raise GraphError(f"graph file '{file}' not found (looked in {including.parent} and the "
-                     f"shipped graphs)", where)
+    raise GraphError(
+        f"graph file '{file}' not found (looked in {including.parent} and the shipped graphs)", where
+    )
 
 
 def _spec_error(exc: ValidationError, pos: Positions) -> GraphError:
     from .errors import ErrorList
+
     errors = []
     for err in exc.errors():
         loc = tuple(err["loc"])
@@ -408,8 +460,12 @@ def _spec_error(exc: ValidationError, pos: Positions) -> GraphError:
         path = tuple(p for p in loc if not (isinstance(p, str) and p in ("InputSpec", "none")))
         what = ".".join(str(p) for p in path) or "graph"
         if err["type"] == "extra_forbidden":
-            errors.append(GraphError(f"unknown field '{path[-1]}' in {'.'.join(map(str, path[:-1])) or 'graph'}",
-                                     pos.at(path, key=True)))
+            errors.append(
+                GraphError(
+                    f"unknown field '{path[-1]}' in {'.'.join(map(str, path[:-1])) or 'graph'}",
+                    pos.at(path, key=True),
+                )
+            )
         else:
             msg = err["msg"].removeprefix("Value error, ")
             errors.append(GraphError(f"{what}: {msg}", pos.at(path)))

@@ -6,6 +6,7 @@ batch axis) must give bit-identical values. ``+ - * /`` are exact IEEE operation
 map amplifies within a few dozen ticks. So both modes call numpy's kernels for every transcendental
 function; the single mode just skips array construction where it can.
 """
+
 from __future__ import annotations
 
 from types import SimpleNamespace

@@ -5,6 +5,7 @@ An output computed from an input in the same tick (declared by the signature of 
 value, a unit delay). A cycle of feedthrough edges is an algebraic loop: an error that lists
 every port on the cycle and says how to break it (after Drake's DiagramBuilder).
 """
+
 from __future__ import annotations
 
 import networkx as nx
@@ -15,7 +16,7 @@ from .flatten import FlatGraph
 
 def block_order(flat: FlatGraph) -> list[str]:
     """Blocks with computed outputs in dependency order; an algebraic loop is an error."""
-    g = nx.DiGraph()
+    g: nx.DiGraph = nx.DiGraph()
     for name, fb in flat.blocks.items():
         if fb.block.computed_outputs():
             g.add_node(name)
@@ -39,8 +40,10 @@ def block_order(flat: FlatGraph) -> list[str]:
 
 
 def _loop_message(flat: FlatGraph, cycle: list[tuple[str, str]]) -> tuple[str, tuple[str, str]]:
-    lines = ["algebraic loop: every block on this cycle computes its output from its input "
-             "in the same tick, so no order can evaluate it:"]
+    lines = [
+        "algebraic loop: every block on this cycle computes its output from its input "
+        "in the same tick, so no order can evaluate it:"
+    ]
     g_edges = []
     for a, b in cycle:
         fb = flat.blocks[b]
@@ -51,9 +54,13 @@ def _loop_message(flat: FlatGraph, cycle: list[tuple[str, str]]) -> tuple[str, t
                 break
     for a, out, b, inp in g_edges:
         outs = ", ".join(p.name for p in flat.blocks[b].block.computed_outputs())
-        lines.append(f"  {a}.{out} -> {b}.{inp}   ({flat.blocks[b].block.type_name} '{b}' feeds "
-                     f"{inp} through to {outs})")
+        lines.append(
+            f"  {a}.{out} -> {b}.{inp}   ({flat.blocks[b].block.type_name} '{b}' feeds "
+            f"{inp} through to {outs})"
+        )
     a, out, b, inp = g_edges[0]
-    lines.append(f"break it by inserting a UnitDelay (or a neuron block, which has no direct "
-                 f"feedthrough) on one of these connections, e.g. between {a}.{out} and {b}.{inp}")
+    lines.append(
+        f"break it by inserting a UnitDelay (or a neuron block, which has no direct "
+        f"feedthrough) on one of these connections, e.g. between {a}.{out} and {b}.{inp}"
+    )
     return "\n".join(lines), (b, inp)

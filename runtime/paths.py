@@ -8,10 +8,12 @@ instead of as a ``KeyError`` minutes into a run::
     check_paths(graph, ports=["controller.gait.p"], params=["controller.gait.selector.force"],
                 purpose="the scenarios")
 """
+
 from __future__ import annotations
 
 import difflib
-from typing import TYPE_CHECKING, Iterable
+from collections.abc import Iterable
+from typing import TYPE_CHECKING
 
 from .errors import CpgflowError, ErrorList, GraphError, Location
 from .nodes import Node, parse_ref
@@ -20,8 +22,9 @@ if TYPE_CHECKING:
     from .graph import Graph
 
 
-def check_paths(graph: "Graph", ports: Iterable[str] = (), params: Iterable[str] = (),
-                purpose: str = "") -> None:
+def check_paths(
+    graph: Graph, ports: Iterable[str] = (), params: Iterable[str] = (), purpose: str = ""
+) -> None:
     """Raise a located GraphError (all problems at once) unless every ``ports`` path names an
     output ('block.port', 'sub.block.port', 'sub.port') and every ``params`` path a parameter
     ('sub.block.param') of ``graph``."""
@@ -44,37 +47,41 @@ def _for(exc: GraphError, purpose: str) -> GraphError:
     return GraphError(f"{purpose} reads {exc.message}" if purpose else exc.message, exc.where)
 
 
-def _walk(graph: "Graph", names: list[str], ref: str) -> tuple["Graph", Node, Location | None]:
+def _walk(graph: Graph, names: list[str], ref: str) -> tuple[Graph, Node, Location | None]:
     """The node at ``names`` through subgraphs, with the graph holding it."""
     g, where = graph, graph.pos.at(("blocks",), key=True) if graph.pos else None
     node = None
     for i, name in enumerate(names):
         if node is not None:
             if not node.is_subgraph:
-                raise GraphError(f"'{ref}': '{'.'.join(names[:i])}' is a {node.type} block, not a "
-                                 f"subgraph", node.where("type"))
+                raise GraphError(
+                    f"'{ref}': '{'.'.join(names[:i])}' is a {node.type} block, not a subgraph",
+                    node.where("type"),
+                )
             where = node.where("graph")
-            g = node.graph
+            g = node.subgraph
         if name not in g.nodes:
             close = difflib.get_close_matches(name, list(g.nodes), n=1)
             hint = f" — did you mean '{close[0]}'?" if close else f" (blocks: {', '.join(g.nodes)})"
-            raise GraphError(f"'{ref}': graph '{g.label}' has no block '{name}'{hint}",
-                             where if where is not None else _file_of(g))
+            raise GraphError(
+                f"'{ref}': graph '{g.label}' has no block '{name}'{hint}",
+                where if where is not None else _file_of(g),
+            )
         node = g.nodes[name]
     assert node is not None
     return g, node, where
 
 
-def _file_of(g: "Graph") -> Location | None:
+def _file_of(g: Graph) -> Location | None:
     return Location(str(g.source)) if g.source else None
 
 
-def port_path(graph: "Graph", ref: str) -> Node:
+def port_path(graph: Graph, ref: str) -> Node:
     """The node whose output ``ref`` names; a located GraphError if there is none."""
     head, port = parse_ref(ref)
     _, node, _ = _walk(graph, head.split("."), ref)
     if node.is_subgraph:
-        outs = list(node.graph.outputs)
+        outs = list(node.subgraph.outputs)
     else:
         cls = node.block_class()
         try:
@@ -88,17 +95,21 @@ def port_path(graph: "Graph", ref: str) -> Node:
     return node
 
 
-def param_path(graph: "Graph", ref: str) -> Node:
+def param_path(graph: Graph, ref: str) -> Node:
     """The block node whose parameter ``ref`` names; a located GraphError if there is none."""
     head, param = parse_ref(ref)
     _, node, _ = _walk(graph, head.split("."), ref)
     if node.is_subgraph:
-        raise GraphError(f"'{ref}': '{head}' is a subgraph; name a parameter of one of its blocks "
-                         f"({', '.join(node.graph.nodes)})", node.where())
+        raise GraphError(
+            f"'{ref}': '{head}' is a subgraph; name a parameter of one of its blocks "
+            f"({', '.join(node.subgraph.nodes)})",
+            node.where(),
+        )
     fields = list(node.block_class().Params.model_fields)
     if param not in fields:
         close = difflib.get_close_matches(param, fields, n=1)
         hint = f" — did you mean '{close[0]}'?" if close else f" (parameters: {', '.join(fields) or 'none'})"
-        raise GraphError(f"'{ref}': {node.type} block '{head}' has no parameter '{param}'{hint}",
-                         node.where())
+        raise GraphError(
+            f"'{ref}': {node.type} block '{head}' has no parameter '{param}'{hint}", node.where()
+        )
     return node

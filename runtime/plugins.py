@@ -15,17 +15,18 @@ declared by the package that provides it, cpgflow's own included::
 Nothing is imported until it is needed: a library is imported when a type name is not found
 among the ones already loaded, a command when it is the one being run.
 """
+
 from __future__ import annotations
 
 import importlib
-from functools import lru_cache
+from functools import cache
 from importlib.metadata import EntryPoint, entry_points
 from pathlib import Path
 
 BLOCKS, GRAPHS, COMMANDS, MAIN = "cpgflow.blocks", "cpgflow.graphs", "cpgflow.commands", "cpgflow.main"
 
 
-@lru_cache(maxsize=None)
+@cache
 def declared(group: str) -> dict[str, EntryPoint]:
     """The entry points of ``group`` by name, cpgflow's own first, then in name order."""
     eps = sorted(entry_points(group=group), key=lambda ep: (not ep.value.startswith("cpgflow."), ep.name))
@@ -35,7 +36,7 @@ def declared(group: str) -> dict[str, EntryPoint]:
     return out
 
 
-@lru_cache(maxsize=None)
+@cache
 def graph_dirs() -> tuple[Path, ...]:
     """The folders of every package declared under ``cpgflow.graphs``."""
     dirs = []

@@ -1,4 +1,5 @@
 """A dependency-free progress bar on stderr; ``enabled=False`` (the CLI's ``--quiet``) silences it."""
+
 from __future__ import annotations
 
 import sys
@@ -6,8 +7,14 @@ import time
 
 
 class Progress:
-    def __init__(self, total: int, label: str = "", enabled: bool = True, stream=None,
-                 seconds_per_step: float | None = None):
+    def __init__(
+        self,
+        total: int,
+        label: str = "",
+        enabled: bool = True,
+        stream=None,
+        seconds_per_step: float | None = None,
+    ):
         """``seconds_per_step`` (a graph's ``dt``) shows simulated seconds instead of steps."""
         self.total, self.label = max(int(total), 1), label
         self.dt = seconds_per_step
@@ -27,10 +34,14 @@ class Progress:
         elapsed = now - self.start
         eta = elapsed / frac - elapsed if frac > 0 else 0.0
         bar = "#" * int(30 * frac) + "-" * (30 - int(30 * frac))
-        count = f"{done * self.dt:.1f}/{self.total * self.dt:.1f} s simulated" if self.dt else \
-            f"{done}/{self.total}"
-        self.stream.write(f"\r{self.label} [{bar}] {100 * frac:5.1f}%  {count}  "
-                          f"{elapsed:6.1f}s elapsed, {eta:6.1f}s left ")
+        count = (
+            f"{done * self.dt:.1f}/{self.total * self.dt:.1f} s simulated"
+            if self.dt
+            else f"{done}/{self.total}"
+        )
+        self.stream.write(
+            f"\r{self.label} [{bar}] {100 * frac:5.1f}%  {count}  {elapsed:6.1f}s elapsed, {eta:6.1f}s left "
+        )
         self.stream.flush()
 
     def close(self) -> None:

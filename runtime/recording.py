@@ -3,11 +3,13 @@
 Every array has shape ``(ticks, batch, *port_shape)``; ``t`` holds the tick indices and, when the
 graph declares its tick length ``dt``, ``time`` the seconds.
 """
+
 from __future__ import annotations
 
 import io
+from collections.abc import Iterator, Mapping
 from pathlib import Path
-from typing import Iterator, Mapping
+from typing import Any
 
 import numpy as np
 
@@ -27,7 +29,9 @@ class Recording(Mapping[str, np.ndarray]):
         try:
             return self.data[key]
         except KeyError:
-            raise KeyError(f"'{key}' was not recorded; recorded: {', '.join(self.data) or 'nothing'}") from None
+            raise KeyError(
+                f"'{key}' was not recorded; recorded: {', '.join(self.data) or 'nothing'}"
+            ) from None
 
     def __iter__(self) -> Iterator[str]:
         return iter(self.data)
@@ -48,13 +52,16 @@ class Recording(Mapping[str, np.ndarray]):
         return {k: v[:, i] for k, v in self.data.items()}
 
     @classmethod
-    def concat(cls, parts: list["Recording"]) -> "Recording":
+    def concat(cls, parts: list[Recording]) -> Recording:
         parts = [p for p in parts if p.ticks]
         if not parts:
             return cls(np.zeros(0, np.int64), {})
         keys = parts[0].data.keys()
-        return cls(np.concatenate([p.t for p in parts]),
-                   {k: np.concatenate([p.data[k] for p in parts]) for k in keys}, parts[0].dt)
+        return cls(
+            np.concatenate([p.t for p in parts]),
+            {k: np.concatenate([p.data[k] for p in parts]) for k in keys},
+            parts[0].dt,
+        )
 
     def save(self, path: str | Path) -> Path:
         """Write an ``.npz`` atomically (a crash never leaves a half-written file)."""
@@ -62,19 +69,20 @@ class Recording(Mapping[str, np.ndarray]):
         if path.suffix != ".npz":
             path = path.with_suffix(path.suffix + ".npz") if path.suffix else path.with_suffix(".npz")
         buf = io.BytesIO()
-        extra = {"t": self.t}
+        extra: dict[str, Any] = {"t": self.t}
         if self.dt is not None:
             extra["time"] = self.time
             extra["dt"] = np.float64(self.dt)
         clash = set(self.data) & set(extra)
         if clash:
             raise RunError(f"recording keys {sorted(clash)} clash with the time vector names")
-        np.savez_compressed(buf, **extra, **self.data)
+        arrays: dict[str, Any] = {**extra, **self.data}
+        np.savez_compressed(buf, **arrays)
         write_atomic(path, buf.getvalue())
         return path
 
     @classmethod
-    def load(cls, path: str | Path) -> "Recording":
+    def load(cls, path: str | Path) -> Recording:
         try:
             with np.load(path) as z:
                 data = {k: z[k] for k in z.files if k not in _META}

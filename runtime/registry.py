@@ -5,6 +5,7 @@ Short type names come from the block libraries declared under the entry-point gr
 library is imported only when a name is not found among the libraries already imported, so a
 graph of core blocks never imports the robot library.
 """
+
 from __future__ import annotations
 
 import difflib
@@ -22,8 +23,9 @@ def register(cls: type[Block]) -> type[Block]:
     """Class decorator: make a block type available to graph files by its class name."""
     name = cls.__name__
     if name in _REGISTRY and _REGISTRY[name] is not cls:
-        raise TypeError(f"block type {name!r} is registered twice "
-                        f"({_REGISTRY[name].__module__} and {cls.__module__})")
+        raise TypeError(
+            f"block type {name!r} is registered twice ({_REGISTRY[name].__module__} and {cls.__module__})"
+        )
     _REGISTRY[name] = cls
     return cls
 
@@ -60,8 +62,9 @@ def resolve(type_name: str) -> type[Block]:
         try:
             module = importlib.import_module(module_name)
         except ImportError as exc:
-            raise GraphError(f"cannot import module '{module_name}' for block type "
-                             f"'{type_name}': {exc}") from None
+            raise GraphError(
+                f"cannot import module '{module_name}' for block type '{type_name}': {exc}"
+            ) from None
         cls = getattr(module, attr, None)
         if cls is None:
             raise GraphError(f"module '{module_name}' has no class '{attr}'")

@@ -6,9 +6,11 @@ list and ``world=flat`` a string::
     from cpgflow.runtime import Graph, apply_sets, parse_set
     g = apply_sets(Graph.load("amos_wd06.yaml"), parse_set(["gait.selector.force=4"]))
 """
+
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any, Iterable, Sequence
+from collections.abc import Iterable, Sequence
+from typing import TYPE_CHECKING, Any
 
 import yaml
 
@@ -37,7 +39,7 @@ def parse_set(items: Iterable[str]) -> list[Override]:
     return out
 
 
-def apply_sets(graph: "Graph", sets: Sequence[Override]) -> "Graph":
+def apply_sets(graph: Graph, sets: Sequence[Override]) -> Graph:
     """Set every override on ``graph`` (in place, checked as ``Graph.set_param`` checks); returns it."""
     for target, value in sets:
         graph.set_param(target, value)

@@ -7,6 +7,7 @@ of slow blocks, every block's random generator, and the resources blocks keep ou
 cheap. A simulator never changes the :class:`~cpgflow.runtime.graph.Graph` it was built from: it
 compiles its own copy (``sim.graph``), and ``set_param`` / ``replace`` edit that copy.
 """
+
 from __future__ import annotations
 
 import copy
@@ -25,6 +26,11 @@ if TYPE_CHECKING:
     from .graph import Graph
 
 
+def _generator(b: Block) -> np.random.Generator:
+    assert b.rng is not None, "every block of a simulator has its generator"
+    return b.rng
+
+
 class Simulator:
     """A compiled graph plus its context (states, held outputs, generators, resources, tick).
 
@@ -34,8 +40,14 @@ class Simulator:
     its resources at once rather than when it is garbage-collected.
     """
 
-    def __init__(self, graph: "Graph", batch: int = 1, seed: int = 0, mode: str | None = None,
-                 probes: list[str] | None = None):
+    def __init__(
+        self,
+        graph: Graph,
+        batch: int = 1,
+        seed: int = 0,
+        mode: str | None = None,
+        probes: list[str] | None = None,
+    ):
         if batch < 1:
             raise RunError(f"batch must be >= 1, got {batch}")
         mode = mode or ("single" if batch == 1 else "batched")
@@ -55,7 +67,7 @@ class Simulator:
         self.reset()
 
     # ----- building ---------------------------------------------------------------------------
-    def _compile(self, graph: "Graph") -> Plan:
+    def _compile(self, graph: Graph) -> Plan:
         return compile_plan(flatten(graph), self.mode, self.batch, self.seed, self.extra_probes)
 
     def _install(self, plan: Plan) -> None:
@@ -69,11 +81,13 @@ class Simulator:
         for name in names:
             b = self.blocks[name]
             res = b.open_resource()
+            assert res is not None, f"block '{name}' declares a resource and opened none"
             self._resources[name] = res
-            self._initial_resource[name] = (res.snapshot(), b.initial_state(resource=res))
+            # a block with a resource reads its initial state off it
+            self._initial_resource[name] = (res.snapshot(), b.initial_state(resource=res))  # type: ignore[call-arg]
 
     @property
-    def graph(self) -> "Graph":
+    def graph(self) -> Graph:
         """The simulator's own copy of the graph it runs (edit it through ``set_param`` and
         ``replace``; ``sim.graph.save(path)`` keeps an edit)."""
         return self._graph
@@ -110,12 +124,21 @@ class Simulator:
                 init[name] = b.initial_state()
             b.rng = seed_for(self.seed, name)
         self._S = [_internal(init[b][s], self.mode) for b, s in self._plan.state_keys]
-        self._H = [_internal(np.zeros((self.batch, *self.flat.blocks[b].out_ports[p].shape),
-                                      self.flat.blocks[b].out_ports[p].dtype), self.mode)
-                   for b, p in self._plan.held_keys]
+        self._H = [
+            _internal(
+                np.zeros(
+                    (self.batch, *self.flat.blocks[b].out_ports[p].shape),
+                    self.flat.blocks[b].out_ports[p].dtype,
+                ),
+                self.mode,
+            )
+            for b, p in self._plan.held_keys
+        ]
 
     def _public(self, v: Any, dtype: str, shape: tuple) -> np.ndarray:
-        return np.array(v, dtype=dtype, copy=True).reshape(self.batch if self.mode == "batched" else 1, *shape)
+        return np.array(v, dtype=dtype, copy=True).reshape(
+            self.batch if self.mode == "batched" else 1, *shape
+        )
 
     @property
     def state(self) -> dict[str, dict[str, np.ndarray]]:
@@ -129,27 +152,36 @@ class Simulator:
     def checkpoint(self) -> dict[str, Any]:
         """The whole context (tick, states, held outputs, generators, resources); ``restore``
         returns to it exactly: the same ticks run again give bit-identical recordings."""
-        return {"t": self.t, "S": copy.deepcopy(self._S), "H": copy.deepcopy(self._H),
-                "rng": {n: b.rng.bit_generator.state for n, b in self.blocks.items() if b.rng is not None},
-                "resources": {n: r.snapshot() for n, r in self._resources.items()},
-                "keys": list(self._plan.state_keys), "held": list(self._plan.held_keys),
-                "mode": self.mode, "batch": self.batch}
+        return {
+            "t": self.t,
+            "S": copy.deepcopy(self._S),
+            "H": copy.deepcopy(self._H),
+            "rng": {n: _generator(b).bit_generator.state for n, b in self.blocks.items()},
+            "resources": {n: r.snapshot() for n, r in self._resources.items()},
+            "keys": list(self._plan.state_keys),
+            "held": list(self._plan.held_keys),
+            "mode": self.mode,
+            "batch": self.batch,
+        }
 
     def restore(self, ckpt: dict[str, Any]) -> None:
         """Return to a checkpoint of this simulator (or of a twin of the same graph and mode)."""
-        if (ckpt["mode"], ckpt["batch"], ckpt["keys"], ckpt["held"]) != \
-                (self.mode, self.batch, self._plan.state_keys, self._plan.held_keys) \
-                or set(ckpt["resources"]) != set(self._resources):
+        if (ckpt["mode"], ckpt["batch"], ckpt["keys"], ckpt["held"]) != (
+            self.mode,
+            self.batch,
+            self._plan.state_keys,
+            self._plan.held_keys,
+        ) or set(ckpt["resources"]) != set(self._resources):
             raise RunError("checkpoint belongs to a different graph, batch or mode; use set_state()")
         for name, snap in ckpt["resources"].items():
             self._resources[name].restore(snap)
         for name, state in ckpt["rng"].items():
-            self.blocks[name].rng.bit_generator.state = state
+            _generator(self.blocks[name]).bit_generator.state = state
         self.t = ckpt["t"]
         self._S = copy.deepcopy(ckpt["S"])
         self._H = copy.deepcopy(ckpt["H"])
 
-    def clone(self) -> "Simulator":
+    def clone(self) -> Simulator:
         """An independent simulator in the same context: its own graph copy, its own block
         objects and generators, its own resources (a second physics world) restored to this
         one's state."""
@@ -171,7 +203,9 @@ class Simulator:
                 st = next(x for x in self.blocks[b].state_vars() if x.name == s)
                 arr = np.asarray(state[b][s], dtype=st.dtype)
                 if arr.shape != (self.batch, *st.shape):
-                    raise RunError(f"state {b}.{s}: expected shape {(self.batch, *st.shape)}, got {arr.shape}")
+                    raise RunError(
+                        f"state {b}.{s}: expected shape {(self.batch, *st.shape)}, got {arr.shape}"
+                    )
                 self._S[i] = _internal(arr, self.mode)
 
     # ----- editing between runs -----------------------------------------------------------------
@@ -189,20 +223,26 @@ class Simulator:
         graph.set_param(target, value)
         self._rebuild(graph)
 
-    def _rebuild(self, graph: "Graph", fresh: set[str] = frozenset()) -> None:
-        plan = self._compile(graph)     # any error leaves the simulator as it was
+    def _rebuild(self, graph: Graph, fresh: frozenset[str] | set[str] = frozenset()) -> None:
+        plan = self._compile(graph)  # any error leaves the simulator as it was
         keep, reopen = {}, []
         for name in plan.resource_keys:
             old, new = self.blocks.get(name), plan.blocks[name]
-            if name in self._resources and name not in fresh and type(old) is type(new) \
-                    and old.params == new.params:
+            if (
+                name in self._resources
+                and name not in fresh
+                and type(old) is type(new)
+                and old.params == new.params
+            ):
                 keep[name] = self._resources[name]
             elif self.t > 0:
-                raise RunError(f"cannot change block '{name}' ({new.type_name}) at tick {self.t}: it "
-                               f"owns a resource outside the simulator's arrays (its physics world), "
-                               f"built from its parameters, and rebuilding it would put it back at "
-                               f"its start. Change it before the first tick (or after reset()), or "
-                               f"build a new simulator from an edited graph (sim.graph.copy())")
+                raise RunError(
+                    f"cannot change block '{name}' ({new.type_name}) at tick {self.t}: it "
+                    f"owns a resource outside the simulator's arrays (its physics world), "
+                    f"built from its parameters, and rebuilding it would put it back at "
+                    f"its start. Change it before the first tick (or after reset()), or "
+                    f"build a new simulator from an edited graph (sim.graph.copy())"
+                )
             else:
                 reopen.append(name)
         for name in set(self._resources) - set(keep):
@@ -210,27 +250,39 @@ class Simulator:
             self._initial_resource.pop(name, None)
         old_state, t = self.state, self.t
         old_held = dict(zip(self._plan.held_keys, self._H))
-        old_rng = {n: b.rng.bit_generator.state for n, b in self.blocks.items() if b.rng is not None}
+        old_rng = {n: _generator(b).bit_generator.state for n, b in self.blocks.items()}
         now = {name: res.snapshot() for name, res in keep.items()}
         self._graph = graph
         self._install(plan)
         self._open(reopen)
         self.reset()
-        for name, snap in now.items():   # reset() put the kept resources back to tick 0: undo that
+        for name, snap in now.items():  # reset() put the kept resources back to tick 0: undo that
             self._resources[name].restore(snap)
         self.t = t
         unchanged = {b for b in self.blocks if b in old_state and b not in fresh}
-        self.set_state({b: s for b, s in old_state.items() if b in unchanged
-                        and set(s) == {x.name for x in self.blocks[b].state_vars()}
-                        and all(s[x.name].shape == (self.batch, *x.shape) for x in self.blocks[b].state_vars())})
+        self.set_state(
+            {
+                b: s
+                for b, s in old_state.items()
+                if b in unchanged
+                and set(s) == {x.name for x in self.blocks[b].state_vars()}
+                and all(s[x.name].shape == (self.batch, *x.shape) for x in self.blocks[b].state_vars())
+            }
+        )
         for name, st in old_rng.items():
-            if name in self.blocks and name not in fresh and self.blocks[name].rng is not None:
-                self.blocks[name].rng.bit_generator.state = st
+            if name in self.blocks and name not in fresh:
+                _generator(self.blocks[name]).bit_generator.state = st
         self._H = [old_held.get(k, h) for k, h in zip(self._plan.held_keys, self._H)]
 
     # ----- running ----------------------------------------------------------------------------
-    def run(self, ticks: int, inputs: dict[str, Any] | None = None, progress: bool | str = False,
-            chunk: int | None = None, record: bool = True) -> Recording:
+    def run(
+        self,
+        ticks: int,
+        inputs: dict[str, Any] | None = None,
+        progress: bool | str = False,
+        chunk: int | None = None,
+        record: bool = True,
+    ) -> Recording:
         """Advance ``ticks`` ticks; return the recording of the probed ports.
 
         ``inputs`` maps each graph input to an array of shape ``(ticks, batch, *shape)`` or
@@ -248,8 +300,12 @@ class Simulator:
         loop = self._plan.functions[bool(record)]
         t0 = self.t
         step = chunk or (max(1, ticks // 200) if progress else ticks)
-        bar = Progress(ticks, label=progress if isinstance(progress, str) else self._graph.label,
-                       enabled=bool(progress), seconds_per_step=self.dt)
+        bar = Progress(
+            ticks,
+            label=progress if isinstance(progress, str) else self._graph.label,
+            enabled=bool(progress),
+            seconds_per_step=self.dt,
+        )
         done = 0
         self.partial = None
         try:
@@ -271,15 +327,18 @@ class Simulator:
         flat = self.flat
         unknown = set(inputs) - set(flat.inputs)
         if unknown:
-            raise RunError(f"unknown graph inputs {sorted(unknown)}; the graph has "
-                           f"{sorted(flat.inputs) or 'no inputs'}")
+            raise RunError(
+                f"unknown graph inputs {sorted(unknown)}; the graph has {sorted(flat.inputs) or 'no inputs'}"
+            )
         U = []
         for name in self._plan.inputs_used:
             port = flat.inputs[name]
             if name not in inputs:
                 if port.default is None:
-                    raise RunError(f"graph input '{name}' ({port.type_str}) is not driven: pass it in "
-                                   f"inputs= (or --input) or give it a default")
+                    raise RunError(
+                        f"graph input '{name}' ({port.type_str}) is not driven: pass it in "
+                        f"inputs= (or --input) or give it a default"
+                    )
                 value = port.default
             else:
                 value = inputs[name]
@@ -294,8 +353,9 @@ class Simulator:
             elif arr.shape == port.shape or arr.ndim == 0:
                 arr = np.broadcast_to(arr, full)
             else:
-                raise RunError(f"graph input '{name}': expected shape {full} or {(ticks, *port.shape)}, "
-                               f"got {arr.shape}")
+                raise RunError(
+                    f"graph input '{name}': expected shape {full} or {(ticks, *port.shape)}, got {arr.shape}"
+                )
             if self.mode == "single":
                 arr = arr[:, 0]
                 U.append(arr.tolist() if port.shape == () else np.ascontiguousarray(arr))
@@ -333,7 +393,7 @@ class Simulator:
             res.close()
         self.__dict__.get("_resources", {}).clear()
 
-    def __enter__(self) -> "Simulator":
+    def __enter__(self) -> Simulator:
         return self
 
     def __exit__(self, *exc: Any) -> None:
@@ -346,6 +406,7 @@ class Simulator:
             pass
 
     def __repr__(self) -> str:
-        return (f"Simulator({self._graph.label!r}, {len(self.blocks)} blocks, batch={self.batch}, "
-                f"mode={self.mode}, t={self.t})")
-
+        return (
+            f"Simulator({self._graph.label!r}, {len(self.blocks)} blocks, batch={self.batch}, "
+            f"mode={self.mode}, t={self.t})"
+        )

@@ -1,4 +1,5 @@
 """YAML in and out, keeping the line and column of every key and value for error messages."""
+
 from __future__ import annotations
 
 import os
@@ -49,14 +50,18 @@ def _construct(node: yaml.Node, path: tuple, pos: Positions, loader: _Loader) ->
         for knode, vnode in node.value:
             key = loader.construct_object(knode, deep=True)
             if isinstance(key, bool) and knode.value.lower() not in ("true", "false"):
-                raise GraphError(f"key '{knode.value}' reads as the boolean {key} in YAML; quote it "
-                                 f"('{knode.value}')", Location(pos.file, *_mark(knode)))
+                raise GraphError(
+                    f"key '{knode.value}' reads as the boolean {key} in YAML; quote it ('{knode.value}')",
+                    Location(pos.file, *_mark(knode)),
+                )
             if not isinstance(key, (str, int, float, bool)):
                 raise GraphError("mapping keys must be plain scalars", Location(pos.file, *_mark(knode)))
             if key in out:
                 first = pos.keys[path + (key,)]
-                raise GraphError(f"duplicate key '{key}' (first defined at line {first[0]})",
-                                 Location(pos.file, *_mark(knode)))
+                raise GraphError(
+                    f"duplicate key '{key}' (first defined at line {first[0]})",
+                    Location(pos.file, *_mark(knode)),
+                )
             pos.keys[path + (key,)] = _mark(knode)
             out[key] = _construct(vnode, path + (key,), pos, loader)
         return out
@@ -96,12 +101,13 @@ class _Dumper(yaml.SafeDumper):
 
 
 def _str_presenter(dumper, data):
-    return dumper.represent_scalar("tag:yaml.org,2002:str", data, style='|' if "\n" in data else None)
+    return dumper.represent_scalar("tag:yaml.org,2002:str", data, style="|" if "\n" in data else None)
 
 
 _Dumper.add_representer(str, _str_presenter)
 
 
 def dump_yaml(data: Any) -> str:
-    return yaml.dump(data, Dumper=_Dumper, sort_keys=False, default_flow_style=None, width=100,
-                     allow_unicode=True)
+    return yaml.dump(
+        data, Dumper=_Dumper, sort_keys=False, default_flow_style=None, width=100, allow_unicode=True
+    )

@@ -1,4 +1,5 @@
 """Wiring diagrams: every format is written and readable, delays and subgraphs show, layouts hold."""
+
 import ast
 import shutil
 import xml.etree.ElementTree as ET
@@ -46,8 +47,13 @@ blocks:
   slow: {type: Gain, rate: 4, inputs: {u: inputs.ext}}
 """
 
-ENGINES = ["builtin", pytest.param("graphviz", marks=pytest.mark.skipif(
-    shutil.which("dot") is None, reason="Graphviz dot is not installed"))]
+ENGINES = [
+    "builtin",
+    pytest.param(
+        "graphviz",
+        marks=pytest.mark.skipif(shutil.which("dot") is None, reason="Graphviz dot is not installed"),
+    ),
+]
 
 
 @pytest.fixture
@@ -126,8 +132,11 @@ def test_the_delay_wire_is_dashed_and_marked(loop, tmp_path):
 
 def test_blocks_show_type_ports_rate_and_constants(loop):
     svg = to_svg(loop, engine="builtin")
-    texts = {g.get("data-block"): [t.text for t in g.iter(f"{SVG}text")]
-             for g in ET.fromstring(svg).iter(f"{SVG}g") if g.get("data-block")}
+    texts = {
+        g.get("data-block"): [t.text for t in g.iter(f"{SVG}text")]
+        for g in ET.fromstring(svg).iter(f"{SVG}g")
+        if g.get("data-block")
+    }
     assert texts["sum"] == ["sum", "Sum", "in0", "in1", "y"]
     assert "Gain · every 4 ticks" in texts["slow"]
     # an input left to its default shows the value instead of a wire
@@ -151,7 +160,7 @@ def check_layout(graph: Graph, svg: str) -> None:
     blocks, clusters = svg_boxes(svg, "data-block"), svg_boxes(svg, "data-cluster")
     names = sorted(blocks)
     for i, a in enumerate(names):
-        for b in names[i + 1:]:
+        for b in names[i + 1 :]:
             assert not overlap(blocks[a], blocks[b]), f"{a} and {b} overlap"
     for name, fb in flat.blocks.items():
         for c in clusters:
@@ -186,8 +195,12 @@ def test_same_graph_gives_the_same_bytes(tmp_path):
     (tmp_path / "post.yaml").write_text(POST)
     (tmp_path / "inner.yaml").write_text(INNER)
     for suffix in (".svg", ".png", ".dot", ".mmd"):
-        first, second = (draw(Graph.from_yaml(LOOP, "loop.yaml", base=tmp_path),
-                              tmp_path / f"{n}{suffix}", engine="builtin").read_bytes() for n in "ab")
+        first, second = (
+            draw(
+                Graph.from_yaml(LOOP, "loop.yaml", base=tmp_path), tmp_path / f"{n}{suffix}", engine="builtin"
+            ).read_bytes()
+            for n in "ab"
+        )
         assert first == second, suffix
 
 
@@ -222,14 +235,19 @@ def controller(tmp_path) -> Graph:
     """A graph the size of the hexapod controller: a CPG, six legs, sensor feedback."""
     (tmp_path / "leg.yaml").write_text(LEG)
     (tmp_path / "cpg.yaml").write_text(CPG)
-    legs = "\n".join(f"  L{i}: {{graph: leg.yaml, inputs: {{c1: cpg.o{1 + i % 2}, c2: cpg.o{2 - i % 2}, "
-                     f"fc: inputs.FC{i}}}}}" for i in range(1, 7))
-    text = (f"name: controller\ninputs: {{{', '.join(f'FC{i}: {{}}' for i in range(1, 7))}}}\n"
-            f"outputs: {{{', '.join(f'TC{i}: L{i}.tc' for i in range(1, 7))}}}\nblocks:\n"
-            "  drive: {type: Constant, params: {value: 0.04}}\n"
-            "  fb: {type: Gain, params: {k: 0.1}, inputs: {u: L6.fti}}\n"
-            "  mod: {type: Sum, params: {n: 2}, inputs: {in0: drive.y, in1: fb.y}}\n"
-            "  cpg: {graph: cpg.yaml, inputs: {mod: mod.y}}\n" + legs + "\n")
+    legs = "\n".join(
+        f"  L{i}: {{graph: leg.yaml, inputs: {{c1: cpg.o{1 + i % 2}, c2: cpg.o{2 - i % 2}, "
+        f"fc: inputs.FC{i}}}}}"
+        for i in range(1, 7)
+    )
+    text = (
+        f"name: controller\ninputs: {{{', '.join(f'FC{i}: {{}}' for i in range(1, 7))}}}\n"
+        f"outputs: {{{', '.join(f'TC{i}: L{i}.tc' for i in range(1, 7))}}}\nblocks:\n"
+        "  drive: {type: Constant, params: {value: 0.04}}\n"
+        "  fb: {type: Gain, params: {k: 0.1}, inputs: {u: L6.fti}}\n"
+        "  mod: {type: Sum, params: {n: 2}, inputs: {in0: drive.y, in1: fb.y}}\n"
+        "  cpg: {graph: cpg.yaml, inputs: {mod: mod.y}}\n" + legs + "\n"
+    )
     return Graph.from_yaml(text, "controller.yaml", base=tmp_path)
 
 
@@ -250,8 +268,12 @@ def test_the_drawing_imports_neither_graph_nor_scheduler_and_no_module_circles()
         module = file.stem
         siblings.add_node(module)
         tree = ast.parse(file.read_text(encoding="utf-8"))
-        typing_only = {id(n) for node in ast.walk(tree) if isinstance(node, ast.If)
-                       and ast.unparse(node.test) == "TYPE_CHECKING" for n in ast.walk(node)}
+        typing_only = {
+            id(n)
+            for node in ast.walk(tree)
+            if isinstance(node, ast.If) and ast.unparse(node.test) == "TYPE_CHECKING"
+            for n in ast.walk(node)
+        }
         for node in ast.walk(tree):
             if id(node) in typing_only or not isinstance(node, (ast.Import, ast.ImportFrom)):
                 continue

@@ -1,15 +1,14 @@
 """The corpus of graph files: every valid one loads and runs, every invalid one fails with its
 exact message and location (tests/graphs/invalid/NAME.expected), exit code 2, no traceback."""
+
 from pathlib import Path
 
 import numpy as np
-
 import pytest
+from conftest import GRAPHS
 
 from cpgflow.runtime import Graph
 from cpgflow.runtime.cli import main
-
-from conftest import GRAPHS
 
 INVALID = sorted((GRAPHS / "invalid").glob("*.yaml"))
 VALID = sorted((GRAPHS / "valid").glob("*.yaml"))
@@ -49,6 +48,7 @@ def test_error_names_line_and_column_of_the_bad_value(tmp_path):
 
 def test_schema_describes_the_format(capsys):
     import json
+
     assert main(["schema"]) == 0
     schema = json.loads(capsys.readouterr().out)
     assert schema["title"] == "cpgflow graph"
@@ -64,6 +64,7 @@ def test_shipped_graphs_are_found_from_any_directory(tmp_path, monkeypatch):
 
 def test_every_shipped_graph_validates(capsys):
     from cpgflow.runtime.plugins import graph_dirs
+
     files = sorted(graph_dirs()[0].glob("*.yaml"))
     assert files
     for f in files:
@@ -72,11 +73,13 @@ def test_every_shipped_graph_validates(capsys):
 
 def test_a_saved_copy_keeps_shipped_subgraphs_by_name(tmp_path):
     (tmp_path / "top.yaml").write_text(
-        "blocks:\n  loop: {graph: recurrent_loop.yaml}\n  g: {type: Gain, inputs: {u: loop.y}}\n")
+        "blocks:\n  loop: {graph: recurrent_loop.yaml}\n  g: {type: Gain, inputs: {u: loop.y}}\n"
+    )
     g = Graph.load(tmp_path / "top.yaml")
     g.save(tmp_path / "elsewhere" / "copy.yaml")
-    assert Graph.load(tmp_path / "elsewhere" / "copy.yaml").to_dict()["blocks"]["loop"] == \
-        {"graph": "recurrent_loop.yaml"}
+    assert Graph.load(tmp_path / "elsewhere" / "copy.yaml").to_dict()["blocks"]["loop"] == {
+        "graph": "recurrent_loop.yaml"
+    }
 
 
 def test_a_variant_extends_its_base_graph():

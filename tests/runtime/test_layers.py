@@ -2,6 +2,7 @@
 package imports itself in a circle. Read off the installed package's source with ``ast`` (every
 import, at module level or inside a function; imports under ``if TYPE_CHECKING:`` are for
 annotations only and do not count)."""
+
 import ast
 import importlib.util
 import subprocess
@@ -30,8 +31,9 @@ def _sources() -> dict[str, Path]:
 
 def _is_type_checking(node: ast.If) -> bool:
     t = node.test
-    return (isinstance(t, ast.Name) and t.id == "TYPE_CHECKING") or \
-        (isinstance(t, ast.Attribute) and t.attr == "TYPE_CHECKING")
+    return (isinstance(t, ast.Name) and t.id == "TYPE_CHECKING") or (
+        isinstance(t, ast.Attribute) and t.attr == "TYPE_CHECKING"
+    )
 
 
 def _imports(module: str, path: Path, modules: set[str]) -> set[str]:
@@ -83,8 +85,10 @@ def _layer(module: str) -> int:
 
 def test_no_module_imports_a_layer_above_its_own(import_graph):
     upward = [f"{a} imports {b}" for a, b in import_graph.edges if _layer(b) > _layer(a)]
-    assert not upward, "imports against the layers (runtime <- blocks <- robots <- experiments):\n" + \
-        "\n".join(sorted(upward))
+    assert not upward, (
+        "imports against the layers (runtime <- blocks <- robots <- experiments):\n"
+        + "\n".join(sorted(upward))
+    )
 
 
 def test_no_import_circles(import_graph):
@@ -98,9 +102,11 @@ def test_the_walk_sees_the_package():
 
 
 def _imported_by(args: list[str], cwd: Path) -> tuple[int, list[str], str]:
-    code = ("import sys; from cpgflow.runtime.cli import main; code = main(sys.argv[1:]); "
-            "print(sorted(m for m in sys.modules if m == 'pybullet' or m.startswith('cpgflow.experiments')"
-            " or m.startswith('cpgflow.robots.hexapod')), file=sys.stderr); sys.exit(code)")
+    code = (
+        "import sys; from cpgflow.runtime.cli import main; code = main(sys.argv[1:]); "
+        "print(sorted(m for m in sys.modules if m == 'pybullet' or m.startswith('cpgflow.experiments')"
+        " or m.startswith('cpgflow.robots.hexapod')), file=sys.stderr); sys.exit(code)"
+    )
     r = subprocess.run([sys.executable, "-c", code, *args], capture_output=True, text=True, cwd=cwd)
     *messages, loaded = r.stderr.strip().splitlines()
     return r.returncode, ast.literal_eval(loaded), "\n".join(messages)
@@ -109,8 +115,10 @@ def _imported_by(args: list[str], cwd: Path) -> tuple[int, list[str], str]:
 @pytest.mark.parametrize("case", ["valid", "mistyped", "schema"])
 def test_validate_and_schema_import_neither_pybullet_nor_the_experiments(case, tmp_path):
     graph = tmp_path / "g.yaml"
-    graph.write_text("blocks:\n  drive: {type: Constant}\n"
-                     f"  n: {{type: {'TanhNeurom' if case == 'mistyped' else 'TanhNeuron'}, inputs: {{x: drive.y}}}}\n")
+    graph.write_text(
+        "blocks:\n  drive: {type: Constant}\n"
+        f"  n: {{type: {'TanhNeurom' if case == 'mistyped' else 'TanhNeuron'}, inputs: {{x: drive.y}}}}\n"
+    )
     args = ["schema"] if case == "schema" else ["validate", str(graph)]
     code, loaded, messages = _imported_by(args, tmp_path)
     assert code == (2 if case == "mistyped" else 0), messages

@@ -4,6 +4,7 @@ files name its blocks by their short type names and `cpgflow blocks` lists them.
 The plug-in is built and installed with pip (no network: no build isolation, no dependencies)
 into a folder of its own that the subprocesses put on their path, so the suite's environment is
 left as it was."""
+
 import json
 import subprocess
 import sys
@@ -66,16 +67,31 @@ def site(tmp_path_factory) -> Path:
     for name, text in PLUGIN.items():
         (root / "src" / name).parent.mkdir(parents=True, exist_ok=True)
         (root / "src" / name).write_text(textwrap.dedent(text).lstrip())
-    r = subprocess.run([sys.executable, "-m", "pip", "install", "-q", "--no-deps", "--no-build-isolation",
-                        "--target", str(root / "site"), str(root / "src")], capture_output=True, text=True)
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "pip",
+            "install",
+            "-q",
+            "--no-deps",
+            "--no-build-isolation",
+            "--target",
+            str(root / "site"),
+            str(root / "src"),
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 0, r.stderr
     return root / "site"
 
 
 def cpgflow(site: Path, *args: str, cwd: Path) -> subprocess.CompletedProcess:
     env = {"PYTHONPATH": str(site), "PATH": "/usr/bin:/bin"}
-    return subprocess.run([sys.executable, "-m", "cpgflow.runtime.cli", *args], capture_output=True,
-                          text=True, cwd=cwd, env=env)
+    return subprocess.run(
+        [sys.executable, "-m", "cpgflow.runtime.cli", *args], capture_output=True, text=True, cwd=cwd, env=env
+    )
 
 
 def test_a_plugin_block_is_used_from_yaml_by_its_short_name(site, tmp_path):
@@ -85,6 +101,7 @@ def test_a_plugin_block_is_used_from_yaml_by_its_short_name(site, tmp_path):
     r = cpgflow(site, "run", "g.yaml", "--ticks", "4", "--record", "out.npz", "-q", cwd=tmp_path)
     assert r.returncode == 0, r.stderr
     import numpy as np
+
     with np.load(tmp_path / "out.npz") as z:
         assert z["leak.y"][:, 0].tolist() == [0.0, 1.0, 1.5, 1.75]
 
@@ -101,7 +118,11 @@ def test_a_plugin_block_appears_in_cpgflow_blocks(site, tmp_path):
 
 def test_without_the_plugin_the_short_name_is_unknown(tmp_path):
     (tmp_path / "g.yaml").write_text(GRAPH)
-    r = subprocess.run([sys.executable, "-m", "cpgflow.runtime.cli", "validate", "g.yaml"],
-                       capture_output=True, text=True, cwd=tmp_path)
+    r = subprocess.run(
+        [sys.executable, "-m", "cpgflow.runtime.cli", "validate", "g.yaml"],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+    )
     assert r.returncode == 2
     assert "g.yaml:4:16: unknown block type 'LeakyIntegrator'" in r.stderr

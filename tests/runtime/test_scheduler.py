@@ -1,10 +1,10 @@
 """Scheduler semantics: two-phase update, loops, multi-rate, determinism, batches, replace."""
+
 import numpy as np
 import pytest
+from conftest import GRAPHS
 
 from cpgflow.runtime import Graph, GraphError, RunError
-
-from conftest import GRAPHS
 
 
 def loop_graph(k: float = 1.5) -> Graph:
@@ -168,8 +168,12 @@ def test_load_save_load_gives_the_same_graph(tmp_path, name):
     g.save(out)
     again = Graph.load(out)
     assert again.to_dict() == Graph.load(src).to_dict() | {"blocks": again.to_dict()["blocks"]}
-    assert {k: {kk: vv for kk, vv in v.items() if kk != "graph"} for k, v in again.to_dict()["blocks"].items()} == \
-        {k: {kk: vv for kk, vv in v.items() if kk != "graph"} for k, v in Graph.load(src).to_dict()["blocks"].items()}
+    assert {
+        k: {kk: vv for kk, vv in v.items() if kk != "graph"} for k, v in again.to_dict()["blocks"].items()
+    } == {
+        k: {kk: vv for kk, vv in v.items() if kk != "graph"}
+        for k, v in Graph.load(src).to_dict()["blocks"].items()
+    }
     a, b = g.build().run(50, inputs=_inputs(g)), again.build().run(50, inputs=_inputs(g))
     for key in a:
         assert np.array_equal(a[key], b[key])
@@ -238,6 +242,7 @@ def test_recording_round_trips_through_npz(tmp_path):
     rec = g.build(batch=3).run(20)
     path = rec.save(tmp_path / "rec.npz")
     from cpgflow.runtime import Recording
+
     back = Recording.load(path)
     assert set(back) == {"left.a", "right.n2.y", "slow.y"}
     assert back.dt == 0.037 and np.allclose(back.time, np.arange(20) * 0.037)

@@ -5,6 +5,7 @@ The resource here is a small pure-Python "world" (a counter with its own random 
 tests pin the runtime's side of the contract; tests/robots/test_robot_state.py holds the same
 properties for the real pybullet robot in closed loop.
 """
+
 import numpy as np
 import pytest
 from pydantic import BaseModel
@@ -116,9 +117,9 @@ def test_changing_the_resource_block_after_tick_zero_is_refused():
     sim.run(3)
     with pytest.raises(RunError, match="cannot change block 'world'.*owns a resource"):
         sim.set_param("world.seed", 5)
-    assert sim.t == 3 and sim.run(1).ticks == 1        # still usable
+    assert sim.t == 3 and sim.run(1).ticks == 1  # still usable
     sim.reset()
-    sim.set_param("world.seed", 5)                     # at tick 0 it is rebuilt
+    sim.set_param("world.seed", 5)  # at tick 0 it is rebuilt
     assert sim.graph.find_block("world").params["seed"] == 5
 
 
@@ -152,8 +153,10 @@ def test_dt_is_derived_from_the_block_that_demands_it(tmp_path):
 
 def test_a_graph_file_giving_another_dt_is_an_error_at_its_line(tmp_path):
     path = tmp_path / "walker.yaml"
-    path.write_text("name: walker\ndt: 0.5\nblocks:\n  drive: {type: Constant}\n"
-                    "  world: {type: 'test_simulator_state:Walker', inputs: {u: drive.y}}\n")
+    path.write_text(
+        "name: walker\ndt: 0.5\nblocks:\n  drive: {type: Constant}\n"
+        "  world: {type: 'test_simulator_state:Walker', inputs: {u: drive.y}}\n"
+    )
     with pytest.raises(GraphError) as exc:
         Graph.load(path).validate()
     assert str(exc.value).startswith(f"{path}:2:5: dt is 0.5 s per tick")
@@ -174,8 +177,11 @@ def test_update_returning_the_wrong_number_of_states_is_a_build_error_naming_the
     g = Graph("bad")
     g.add("drive", "Constant")
     g.add("twice", TwoStates, inputs={"u": "drive.y"})
-    with pytest.raises(GraphError, match=r"block 'twice' \(TwoStates\): update\(\) returns 1 value, "
-                                         r"but the block declares 2 states \(a, b\)"):
+    with pytest.raises(
+        GraphError,
+        match=r"block 'twice' \(TwoStates\): update\(\) returns 1 value, "
+        r"but the block declares 2 states \(a, b\)",
+    ):
         g.build()
 
 
@@ -191,5 +197,6 @@ def test_the_plan_is_named_after_blocks_and_ports_with_a_comment_per_line():
     assert "neuron_y = neuron_update(sum_y)  # neuron (TanhNeuron): update" in src
     lines = src.splitlines()
     # data-flow order: gain (from the delay's state) before the sum that reads it
-    assert lines.index(next(ln for ln in lines if "gain_output" in ln)) < \
-        lines.index(next(ln for ln in lines if "sum_output" in ln))
+    assert lines.index(next(ln for ln in lines if "gain_output" in ln)) < lines.index(
+        next(ln for ln in lines if "sum_output" in ln)
+    )
