@@ -1,9 +1,9 @@
 # The AMOS-WD06 neural controller of Steingrube et al., Nature Physics 6 (2010): the robot's
-# 20 sensor channels in, its 19 joint targets out (spec §0). Every module is a subgraph file
+# 20 sensor channels in, its 18 motor commands out (spec §0). Every module is a subgraph file
 # next to this one; [P], [G], [D] mark where a value comes from (see the spec), and every
 # [D] value sits in these files with its default.
 #
-#   sensors ─► pre ─► gait ──p──► cpg ─► post ─► motor ─► reflex ─► joints ─► q, BJ
+#   sensors ─► pre ─► gait ──p──► cpg ─► post ─► motor ─► reflex ─► m
 #               │      └── p ─────────────▲        ▲        ▲
 #               └── upside_down ───────────────────│────────┘
 #   IR1..IR4, LDR1, LDR2 ─► orient ─ u_L, u_R ─────┘
@@ -18,12 +18,13 @@
 #   I         total motor current, A (read by the learning variant, amos_wd06_learning.yaml)
 #   AW, UD    auditory-wind and upside-down detectors, 0 or 1
 #
-# Outputs: q, the 18 leg joint targets in rad, legs R1, R2, R3, L1, L2, L3 × TC, CTr, FTi
-# (the robot's R1_TC, R1_CTr, ..., L3_FTi), and BJ, the backbone joint target (held).
+# Output: m, the 18 motor commands in [−1, 1], legs R1, R2, R3, L1, L2, L3 × TC, CTr, FTi
+# (cpgflow.blocks.motor.JOINT_NAMES). The robot maps them onto its joint windows, in radians:
+# actuator_interface.yaml for AMOS-WD06, as sensor_interface.yaml maps its sensors.
 #
 # Open-loop gaits: cpgflow run amos_wd06.yaml --set gait.selector.force=5 --record out.npz
 name: amos_wd06
-doc: AMOS-WD06 controller, sensors -> joint targets (Steingrube et al. 2010).
+doc: AMOS-WD06 controller, sensors -> motor commands (Steingrube et al. 2010).
 dt: 0.037                        # [G] s per control tick (27 Hz)
 
 inputs:  # FC1..UD: preprocessing; IR1..IR4, LDR1, LDR2: orienting; I: learning; IR5, IR6 unused
@@ -49,20 +50,15 @@ inputs:  # FC1..UD: preprocessing; IR1..IR4, LDR1, LDR2: orienting; I: learning;
   I: {default: 0.0, unit: A, doc: "total motor current (unused by the fixed selector)"}
 
 outputs:
-  q: joints.q
-  BJ: joints.backbone
+  m: reflex.m                    # motor commands in [−1, 1], legs R1..L3 × TC, CTr, FTi
 
 blocks:
   pre:
     graph: preprocessing.yaml
-    inputs: {FC1: inputs.FC1, FC2: inputs.FC2, FC3: inputs.FC3, FC4: inputs.FC4, FC5: inputs.FC5,
-             FC6: inputs.FC6, GR: inputs.GR, IM: inputs.IM, LDR1: inputs.LDR1, LDR2: inputs.LDR2,
-             IR7: inputs.IR7, AW: inputs.AW, UD: inputs.UD}
+    inputs: {"*": inputs}        # every sensor it reads, by name
   gait:
     graph: gait_selection.yaml
-    inputs: {upside_down: pre.upside_down, losing_contact: pre.losing_contact, predator: pre.predator,
-             strong_light: pre.strong_light, light: pre.light, up_slope: pre.up_slope,
-             down_slope: pre.down_slope, rough: pre.rough, level_floor: pre.level_floor}
+    inputs: {"*": pre}           # the nine Table 1 conditions, by name
   cpg:
     graph: cpg.yaml
     inputs: {p: gait.p}
@@ -71,24 +67,13 @@ blocks:
     inputs: {x1: cpg.x1, x2: cpg.x2, p: gait.p}
   orient:
     graph: orienting.yaml
-    inputs: {IR1: inputs.IR1, IR2: inputs.IR2, IR3: inputs.IR3, IR4: inputs.IR4,
-             LDR1: inputs.LDR1, LDR2: inputs.LDR2}
+    inputs: {"*": inputs}        # IR1..IR4, LDR1, LDR2, by name
   motor:
     graph: motor_control.yaml
     inputs: {c_A: post.post1, c_B: post.post2, u_L: orient.u_L, u_R: orient.u_R}
   reflex:
     graph: reflex.yaml
     inputs: {m: motor.m, UD: pre.upside_down}
-  joints:
-    type: JointMapping           # the robot model decides the final windows [D]
-    params:
-      tc_front: [0.0, 50.0]      # [G] AMOS II window, deg, for commands −1 .. +1
-      tc_middle: [-30.0, 20.0]   # [G]
-      tc_hind: [-60.0, -10.0]    # [G]
-      ctr: [45.0, 75.0]          # [G]
-      fti: [-130.0, -120.0]      # [G]
-      backbone: 0.0              # [G] the backbone joint is held still
-    inputs: {m: reflex.m}
 
 probes: [gait.p, cpg.mu, cpg.x1, cpg.x2, post.post1, post.post2, motor.psn.n10, motor.psn.n11,
-         orient.u_L, orient.u_R, reflex.m, joints.q, joints.backbone]
+         orient.u_L, orient.u_R, reflex.m]

@@ -14,6 +14,6 @@ inputs:
 blocks:
   gait:                          # replaces the fixed selector of amos_wd06.yaml
     graph: gait_learning.yaml
-    inputs: {pitch: pre.pitch, gyro: pre.gyro, I: inputs.I}
+    inputs: {"*": pre, I: inputs.I}   # pitch, gyro from preprocessing
 
 probes: [gait.v, gait.e, gait.learner.w]

@@ -8,6 +8,6 @@ doc: AMOS-WD06 controller learning to escape a predator with a fast gait (Steing
 blocks:
   gait:                          # replaces the fixed selector of amos_wd06.yaml
     graph: gait_learning_escape.yaml
-    inputs: {predator: pre.predator, gyro: pre.gyro, IR7: inputs.IR7}
+    inputs: {"*": pre, IR7: inputs.IR7}   # predator, gyro from preprocessing
 
 probes: [gait.v, gait.e, gait.learner.w]

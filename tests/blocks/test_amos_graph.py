@@ -21,12 +21,12 @@ SENSORS = ("FC1", "FC2", "FC3", "FC4", "FC5", "FC6", "GR", "IM", "LDR1", "LDR2",
            "IR1", "IR2", "IR3", "IR4", "IR5", "IR6", "I")
 
 
-def test_the_controller_reads_the_20_sensors_and_writes_the_joint_targets():
+def test_the_controller_reads_the_20_sensors_and_writes_the_18_motor_commands():
     g = Graph.load(AMOS)
     assert sorted(g.inputs) == sorted(SENSORS)
     assert all(spec.default is not None and spec.doc for spec in g.inputs.values())
     flat = g.validate()
-    assert flat.port_of(flat.outputs["q"]).shape == (18,) and flat.port_of(flat.outputs["BJ"]).shape == ()
+    assert list(flat.outputs) == ["m"] and flat.port_of(flat.outputs["m"]).shape == (18,)
     assert {"pre", "gait", "cpg", "post", "motor", "orient", "reflex"} <= set(flat.clusters)
 
 
@@ -40,10 +40,10 @@ def test_every_graph_file_validates_and_draws(path: Path, tmp_path, capsys):
 # ---- gaits at forced periods (spec §5) ---------------------------------------------------------
 
 def ctr_commands(p: int, ticks: int = 2500) -> np.ndarray:
-    """The CTr joint targets (ticks, 6) of legs R1..L3, the period forced to p, no robot."""
+    """The CTr motor commands (ticks, 6) of legs R1..L3, the period forced to p, no robot."""
     g = Graph.load(AMOS)
     g.set_param("gait.selector.force", p)
-    return g.build().run(ticks)["joints.q"][:, 0, CTR]
+    return g.build().run(ticks)["reflex.m"][:, 0, CTR]
 
 
 def lag(ctr: np.ndarray, leg: str, ref: str, T: int) -> float:
@@ -63,7 +63,7 @@ PUBLISHED = {4: (0.5, 0.5), 5: (0.33, 0.64), 9: (0.11, 0.53)}
 
 @functools.cache
 def gait(p: int) -> tuple[int, np.ndarray, dict[str, float]]:
-    """T, the CTr targets and each leg's lag behind R3, once the gait has locked."""
+    """T, the CTr commands and each leg's lag behind R3, once the gait has locked."""
     T = p * (2 * p + 1)
     ctr = ctr_commands(p)
     tail = ctr[-2 * T:]
@@ -112,7 +112,7 @@ def test_p9_is_a_back_to_front_wave_with_the_sides_in_antiphase():
 def test_resting_p1_holds_every_leg_still_and_down():
     ctr = ctr_commands(1, 600)
     assert np.ptp(ctr[-300:], axis=0).max() == 0.0
-    assert np.degrees(ctr[-1]).max() < 46.0  # CTr window 45..75 deg: 45 = leg down
+    assert ctr[-1].max() < -0.95  # CTr command −1 = leg down
 
 
 def test_period_is_forced_from_the_command_line(tmp_path, capsys):
@@ -192,7 +192,7 @@ def test_upside_down_holds_the_protective_posture(patterns_run):
 
 # ---- open-loop runs from recorded sensor signals --------------------------------------------
 
-def test_open_loop_run_from_an_input_file_records_the_joint_targets(tmp_path, capsys):
+def test_open_loop_run_from_an_input_file_records_the_motor_commands(tmp_path, capsys):
     ticks = 400
     light = np.where(np.arange(ticks) >= 200, 0.9, 0.0)              # a strong lamp at tick 200
     sensors = tmp_path / "sensors.npz"
@@ -201,17 +201,17 @@ def test_open_loop_run_from_an_input_file_records_the_joint_targets(tmp_path, ca
     assert main(["run", str(AMOS), "--ticks", str(ticks), "--input", str(sensors),
                  "--record", str(out), "-q"]) == 0
     with np.load(out) as rec:
-        q, p = rec["joints.q"], rec["gait.p"][:, 0]
-        assert q.shape == (ticks, 1, 18) and rec["joints.backbone"].shape == (ticks, 1)
+        m, p = rec["reflex.m"], rec["gait.p"][:, 0]
+        assert m.shape == (ticks, 1, 18)
         assert p[199] == 5 and p[-1] == 1                           # level floor, then resting
-        assert np.ptp(q[150:200, 0, CTR]) > 0.3 and np.ptp(q[-50:, 0], axis=0).max() == 0.0
+        assert np.ptp(m[150:200, 0, CTR]) > 1.0 and np.ptp(m[-50:, 0], axis=0).max() == 0.0
 
     # one recorded column per batch instance: (ticks, batch)
     np.savez(sensors, IM=np.stack([np.zeros(ticks), np.full(ticks, 0.2)], axis=1))
     assert main(["run", str(AMOS), "--ticks", "100", "--batch", "2", "--input", str(sensors),
                  "--record", str(out), "-q"]) == 0
     with np.load(out) as rec:
-        assert rec["joints.q"].shape == (100, 2, 18)
+        assert rec["reflex.m"].shape == (100, 2, 18)
         assert rec["gait.p"][-1].tolist() == [5, 8]
 
 
