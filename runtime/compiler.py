@@ -264,6 +264,7 @@ def _codegen(plan: Plan, order: list[str]) -> None:
 
     # phases 1 and 2: computed outputs in dependency order
     outputs: list[str] = []
+    constants: list[str] = []
     for name in order:
         fb, b = flat.blocks[name], plan.blocks[name]
         targets = [var[(name, p.name)].expr for p in b.computed_outputs()]
@@ -273,6 +274,8 @@ def _codegen(plan: Plan, order: list[str]) -> None:
             values = (values,) if len(targets) == 1 else tuple(values)
             for tgt, val in zip(targets, values):
                 env[tgt] = val
+                shown = repr(val) if np.ndim(val) == 0 else f"array of shape {np.shape(val)}"
+                constants.append(f"    # {tgt} = {shown}: {what[name]}, a constant, evaluated once")
             continue
         fn_name = ident(name, "output")
         env[fn_name] = b.output
@@ -343,6 +346,7 @@ def _codegen(plan: Plan, order: list[str]) -> None:
             "def _plan(t0, k0, n, S, H, U, R, W):",
             f"    # {flat.graph.label}: {len(flat.blocks)} blocks, {plan.batch} instance(s), "
             f"{plan.mode} mode",
+            *constants,
         ]
         if states:
             src.append(f"    {', '.join(states)}, = S")
