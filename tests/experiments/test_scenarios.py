@@ -1,10 +1,11 @@
-"""Table 1 of the paper in the closed loop: every scenario (experiments/scenarios.py) passes its
+"""Table 1 of the paper in the closed loop: every scenario (experiments/scenarios/) passes its
 judge with the default seed and a second one, and the parcours shows at least eight behaviours in
 one run. Each scenario runs 32-150 s of simulated time (2-10 s of wall time); the parcours 540 s."""
 import json
 
 import numpy as np
 import pytest
+from conftest import interrupt_cli
 
 from cpgflow.experiments.closed_loop import PERIOD
 from cpgflow.experiments.parcours import SECONDS, distinct, run_parcours, shown
@@ -12,11 +13,10 @@ from cpgflow.experiments.scenarios import SCENARIOS, episodes
 from cpgflow.runtime import Recording
 from cpgflow.runtime.cli import main
 
-from conftest import interrupt_cli
-
 SEEDS = (0, 1)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("seed", SEEDS)
 @pytest.mark.parametrize("name", list(SCENARIOS))
 def test_scenario_passes_its_judge(name, seed, tmp_path, capsys):
@@ -51,6 +51,7 @@ def test_episodes_split_a_behaviour_sequence_and_drop_short_ones():
     assert episodes(labels, 0.5, min_s=2.0) == [("a", 0.0, 5.0), ("a", 6.0, 8.5)]
 
 
+@pytest.mark.slow
 def test_parcours_shows_at_least_eight_behaviours_in_one_run():
     rec, world, _ = run_parcours(seed=0, seconds=SECONDS)
     eps = shown(rec)
@@ -59,8 +60,9 @@ def test_parcours_shows_at_least_eight_behaviours_in_one_run():
     # in the parcours' order: level floor first, the incline before the slope, the lamp last
     first = {k: next(t0 for b, t0, _ in eps if b == k) for k in kinds}
     assert kinds[0] == "tetrapod (level floor)"
-    assert first["slow wave (default)"] < first["fast wave (upward slope)"] < first["transition gait (downward slope)"]
-    assert first["transition gait (downward slope)"] < first["tripod toward the light"] < first["resting (strong light)"]
+    assert first["slow wave (default)"] < first["fast wave (upward slope)"] \
+        < first["transition gait (downward slope)"] < first["tripod toward the light"] \
+        < first["resting (strong light)"]
 
 
 @pytest.mark.parametrize("argv", [["scenario", "light", "-q"], ["experiment", "learning", "-q"]])
@@ -73,6 +75,7 @@ def test_an_unwritable_out_folder_is_an_error_before_any_simulation(argv, tmp_pa
     assert err.startswith("error: cannot write") and str(out) in err and "Traceback" not in err
 
 
+@pytest.mark.slow
 def test_scenario_recording_is_written_and_an_interrupted_run_keeps_it(tmp_path):
     """--recording writes NAME.npz; Ctrl-C mid-run exits 130 and keeps what was recorded."""
     assert main(["scenario", "predator_aw", "--seed", "1", "--recording", "--out", str(tmp_path), "-q"]) == 0

@@ -1,0 +1,47 @@
+"""The command line: ``cpgflow scenario [NAME] [--list] [--seed S] [--out DIR] ...``."""
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+from .model import SCENARIOS
+from .plots import plot_run
+from .runner import run_scenario, verdict
+
+
+def add_arguments(sp: argparse.ArgumentParser) -> None:
+    sp.add_argument("name", nargs="?", help="the scenario (see --list)")
+    sp.add_argument("--list", action="store_true", help="list the scenarios and exit")
+    sp.add_argument("--seed", type=int, default=0, help="sensor-noise seed (default 0)")
+    sp.add_argument("--out", type=Path, default=Path("runs") / "scenarios",
+                    help="folder for NAME.png, NAME.json (and NAME.npz) (default runs/scenarios)")
+    sp.add_argument("--set", action="append", default=[], metavar="BLOCK.PARAM=VALUE",
+                    help="override a closed-loop graph parameter (repeatable)")
+    sp.add_argument("--recording", action="store_true",
+                    help="also write the run's recording, NAME.npz (kept if the run fails or is interrupted)")
+    sp.add_argument("--gui", action="store_true", help="show the pybullet window")
+    sp.add_argument("--quiet", "-q", action="store_true", help="no progress bar")
+
+
+def main(args: argparse.Namespace) -> int:
+    """``cpgflow scenario``: exit 0 if the scenario passed, 1 if it failed."""
+    if args.list or not args.name:
+        width = max(map(len, SCENARIOS))
+        for sc in SCENARIOS.values():
+            print(f"{sc.name:{width}s}  {sc.row}: {sc.expect} ({sc.world}, {sc.seconds:g} s)")
+        return 0
+    from cpgflow.runtime import parse_set
+    from cpgflow.runtime.files import write_atomic
+    args.out.mkdir(parents=True, exist_ok=True)      # before the run: a bad --out fails at once
+    stem = f"{args.name}" if args.seed == 0 else f"{args.name}_seed{args.seed}"
+    sets = [*parse_set(args.set), *((("robot.gui", True),) if args.gui else ())]
+    npz = args.out / f"{stem}.npz" if args.recording else None
+    run = run_scenario(args.name, args.seed, sets, progress=not args.quiet, keep_partial=npz)
+    if npz is not None:
+        run.rec.save(npz)
+    v = verdict(run)
+    write_atomic(args.out / f"{stem}.json", json.dumps(v, indent=2) + "\n")
+    plot_run(run, args.out / f"{stem}.png", v)
+    print(json.dumps({k: v[k] for k in ("scenario", "passed", "measured", "seed")}))
+    return 0 if v["passed"] else 1

@@ -1,0 +1,68 @@
+"""Running a scenario in the closed loop (:func:`run_scenario`) and its verdict (:func:`verdict`)."""
+from __future__ import annotations
+
+import time
+from pathlib import Path
+from typing import Any, Sequence
+
+import numpy as np
+
+from cpgflow.runtime import Recording
+
+from ..closed_loop import closed_loop_graph, ticks_for, world_of
+from .behaviour import behaviours
+from .events import ObstacleWatch
+from .model import Run, get, rounded
+from .paths import EXTRA_PROBES, REFLEX_BLOCK
+
+
+def run_scenario(name: str, seed: int = 0, sets: Sequence[tuple[str, Any]] = (), progress: bool = False,
+                 keep_partial: Path | None = None) -> Run:
+    """Run scenario ``name`` in the closed loop. ``keep_partial``: if the run fails or is
+    interrupted, what it recorded so far is saved there (``.npz``) before the error propagates."""
+    sc = get(name)
+    g = closed_loop_graph(world=sc.world, seed=seed, sets=sets)
+    parts, t = [], 0
+    with g.build(seed=seed, probes=EXTRA_PROBES) as sim:
+        start = time.perf_counter()
+        robot = sim.blocks["robot"]._robots[0]
+        watch = ObstacleWatch(robot) if sc.watch_obstacles else None
+        ticks = ticks_for(sim.dt, sc.seconds)
+        cuts = sorted({min(ticks, ticks_for(sim.dt, e.time)) for e in sc.events} | {ticks})
+        events = {ticks_for(sim.dt, e.time): e for e in sc.events}
+        try:
+            for cut in cuts:
+                if t in events:
+                    events[t].action(robot)
+                if cut > t:
+                    parts.append(sim.run(cut - t, progress=f"{name}" if progress else False))
+                    t = cut
+        except BaseException:
+            if keep_partial is not None:
+                if sim.partial is not None and sim.partial.ticks:
+                    parts.append(sim.partial)
+                if parts:
+                    Recording.concat(parts).save(keep_partial)
+            raise
+        posture = np.resize(np.asarray(sim.blocks[REFLEX_BLOCK].posture, dtype=float), 18)
+    rec = Recording.concat(parts)
+    run = Run(sc, seed, rec, world_of(g), posture=posture, wall_s=time.perf_counter() - start)
+    if watch is not None:
+        run.touching, run.clearance = np.array(watch.touching), np.array(watch.clearance)
+    return run
+
+
+def verdict(run: Run) -> dict[str, Any]:
+    """The run judged: passed, every check, the time in each period and behaviour (JSON-ready)."""
+    checks = run.scenario.judge(run)
+    labels = behaviours(run.rec)
+    names, counts = np.unique(labels, return_counts=True)
+    return {"scenario": run.scenario.name, "row": run.scenario.row, "expect": run.scenario.expect,
+            "seed": run.seed, "passed": all(c.passed for c in checks),
+            "measured": {c.name: rounded(c.value) for c in checks},
+            "checks": [c.as_dict() for c in checks],
+            "world": run.scenario.world, "simulated_s": round(run.rec.ticks * run.dt, 3),
+            "wall_s": round(run.wall_s, 2),
+            "time_in_period_s": {str(int(q)): round(float(c * run.dt), 2)
+                                 for q, c in zip(*np.unique(run.p, return_counts=True))},
+            "behaviours_s": {str(n): round(float(c * run.dt), 2) for n, c in zip(names, counts)}}
