@@ -14,7 +14,7 @@ from cpgflow.runtime.commands import Command
 
 # ----- experiment ---------------------------------------------------------------------------------
 def _args_experiment(sp: argparse.ArgumentParser) -> None:
-    from . import load_all
+    from .registry import load_all
 
     esub = sp.add_subparsers(dest="experiment", required=True)
     for name, exp in load_all().items():
@@ -65,8 +65,8 @@ def _args_main(g) -> None:
 def _main(args: argparse.Namespace) -> int:
     from cpgflow.runtime import parse_set
 
-    from . import closed_loop
-    return closed_loop.main_job(args, sets=parse_set(args.set))
+    from .closed_loop.main_job import main_job
+    return main_job(args, sets=parse_set(args.set))
 
 
 MAIN = Command("main job", "the closed-loop AMOS-WD06 walking the parcours headless into runs/main/",

@@ -17,10 +17,11 @@ import numpy as np
 
 from cpgflow.runtime import Graph
 from cpgflow.runtime.fileformat import InputSpec
-from cpgflow.runtime.progress import Progress
 from cpgflow.runtime.files import write_csv
+from cpgflow.runtime.progress import Progress
 
-from . import experiment
+from .figures import pyplot, save
+from .registry import experiment
 
 X_PROBES = ["cpg.x1", "cpg.x2"]
 
@@ -96,13 +97,6 @@ def correctly_controlled(x1: np.ndarray, x2: np.ndarray, p: np.ndarray, window: 
 
 
 # ----- output -------------------------------------------------------------------------------------
-def _pyplot():
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    return plt
-
-
 def _done(name: str, start: float, files: list[Path]) -> int:
     print(f"{name}: wrote {', '.join(str(f) for f in files)} in {time.perf_counter() - start:.1f} s")
     return 0
@@ -146,9 +140,8 @@ def fig2a(args: argparse.Namespace) -> int:
     out = Path(args.out)
     write_csv(out / "fig2a.csv", ["t", "period", "x1", "x2", "x_av"], rows)
 
-    plt = _pyplot()
-    fig, axes = plt.subplots(len(periods), 1, figsize=(7, 1.5 * len(periods)), sharex=True,
-                             squeeze=False)
+    fig, axes = pyplot().subplots(len(periods), 1, figsize=(7, 1.5 * len(periods)), sharex=True,
+                                  squeeze=False)
     for i, (p, ax) in enumerate(zip(periods, axes[:, 0])):
         ax.plot(t, x1[:, i], "-o", color="red", ms=3, lw=1, label="$x_1$")
         ax.plot(t, x2[:, i], "-o", color="green", ms=3, lw=1, label="$x_2$")
@@ -158,9 +151,7 @@ def fig2a(args: argparse.Namespace) -> int:
     axes[0, 0].legend(loc="upper right", ncol=3, fontsize=8)
     axes[-1, 0].set_xlabel("t (ticks)")
     fig.suptitle(f"Fig. 2A: chaotic CPG without and with control (λ = {args.lam})")
-    fig.tight_layout()
-    fig.savefig(out / "fig2a.png", dpi=120)
-    plt.close(fig)
+    save(fig, out / "fig2a.png")
     return _done("fig2a", start, [out / "fig2a.csv", out / "fig2a.png"])
 
 
@@ -211,12 +202,11 @@ def fig2b(args: argparse.Namespace) -> int:
     out = Path(args.out)
     write_csv(out / "fig2b.csv", ["period", "locked", "ticks_to_lock", "final_mu"], rows)
 
-    plt = _pyplot()
     t = np.arange(ticks)
     x_av = (rec["cpg.x1"] + rec["cpg.x2"]) / 2
     controlled = p[:, 0] > 0
-    fig, (ax, ax_on) = plt.subplots(2, 1, figsize=(12, 5), sharex=True,
-                                    gridspec_kw={"height_ratios": [4, 1]})
+    fig, (ax, ax_on) = pyplot().subplots(2, 1, figsize=(12, 5), sharex=True,
+                                         gridspec_kw={"height_ratios": [4, 1]})
     ax.plot(t, x_av, ",", color="black", alpha=0.5)
     ax.set_ylabel("$x_{av}$")
     ax.set_ylim(0, 1)
@@ -236,9 +226,7 @@ def fig2b(args: argparse.Namespace) -> int:
     ax_on.set_xlabel("t (ticks)")
     ax_on.set_xlim(0, ticks)
     fig.suptitle(f"Fig. 2B: switching target periods every {span} ticks (λ = {args.lam})", y=1.0)
-    fig.tight_layout()
-    fig.savefig(out / "fig2b.png", dpi=120)
-    plt.close(fig)
+    save(fig, out / "fig2b.png")
     return _done("fig2b", start, [out / "fig2b.csv", out / "fig2b.png"])
 
 
@@ -292,8 +280,7 @@ def fig2c(args: argparse.Namespace) -> int:
               [(nl, per, fraction[i, j]) for i, nl in enumerate(args.lambdas)
                for j, per in enumerate(args.periods)])
 
-    plt = _pyplot()
-    fig, ax = plt.subplots(figsize=(7, 5))
+    fig, ax = pyplot().subplots(figsize=(7, 5))
     img = ax.imshow(fraction, cmap="Greys", vmin=0, vmax=1, origin="lower", aspect="auto",
                     interpolation="nearest")
     ax.set_xticks(range(len(args.periods)), args.periods)
@@ -303,7 +290,5 @@ def fig2c(args: argparse.Namespace) -> int:
     fig.colorbar(img, ax=ax, label="fraction correctly controlled")
     ax.set_title(f"Fig. 2C: {args.initial_conditions} initial conditions, {args.ticks} ticks, "
                  f"check over the last {args.window}", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(out / "fig2c.png", dpi=120)
-    plt.close(fig)
+    save(fig, out / "fig2c.png")
     return _done("fig2c", start, [out / "fig2c.csv", out / "fig2c.png"])

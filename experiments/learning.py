@@ -33,26 +33,31 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from cpgflow.runtime import Recording
-from cpgflow.runtime.files import write_atomic
+from cpgflow.runtime import Recording, parse_set
+from cpgflow.runtime.files import write_atomic, write_csv
 
-from . import experiment, run_parallel
-from .closed_loop import GAIT_NAMES, PERIOD, close_robot, closed_loop_graph, run_gait, ticks_for
+from .closed_loop import paths as P
+from .closed_loop.gaits import run_gait
+from .closed_loop.graph import closed_loop_graph, param_value, simulate, ticks_for
+from .closed_loop.metrics import GAIT_NAMES
+from .closed_loop.paths import CURRENT, ERROR, LEARNER_BLOCK, MOTOR, PERIOD, V, WEIGHTS
+from .figures import pyplot, save
+from .parallel import run_parallel
+from .registry import experiment
 
-LEARNER = "controller.gait.learner"
-W, V, E = f"{LEARNER}.w", "controller.gait.v", "controller.gait.e"
-TC_R1 = "controller.reflex.m"   # the motor commands; column 0 is R1's TC joint (Fig. 4B "m")
 #: seconds per chunk of a learning run (convergence is checked between chunks)
 CHUNK_S = 5.0
 
 
 @dataclass(frozen=True)
 class Task:
-    """One learning example: its graph, world, the probes of its sensors and of its cost."""
+    """One learning example: its graph (and the paths the experiment reaches into it by), world,
+    the probes of its sensors and of its cost."""
 
     name: str
     title: str
     graph: str
+    paths: tuple[P.Paths, ...]
     world: str
     sensor: str            # the learned sensor s (0/1 here), its weight is w[0]
     other: str             # the uncorrelated sensor (the gyro), weight w[1]
@@ -69,22 +74,23 @@ class Task:
 
 
 SLOPE = Task("slope", "energy-hungry slope: the current error", "amos_wd06_learning_closed_loop.yaml",
-             "learn_slope", "controller.gait.s_IM.y", "controller.gait.s_GR.y", "robot.I",
+             P.LEARNING_SLOPE, "learn_slope", P.SLOPE_SENSOR, P.GYRO_SENSOR, CURRENT,
              "motor current I_a (A)", max_seconds=600.0, settle=30.0, after=20.0, reload_seconds=70.0)
 ESCAPE = Task("escape", "predator: the pain error", "amos_wd06_learning_escape_closed_loop.yaml",
-              "learn_escape", "controller.pre.predator.y", "controller.gait.s_GR.y", "controller.gait.pain.y",
+              P.LEARNING_ESCAPE, "learn_escape", P.PREDATOR, P.GYRO_SENSOR, P.PAIN,
               "pain (predator close behind)", max_seconds=360.0, settle=20.0, after=20.0, reload_seconds=45.0)
 TASKS = {t.name: t for t in (SLOPE, ESCAPE)}
 
 
 def learning_graph(task: Task, seed: int = 0, sets: Sequence[tuple[str, Any]] = ()):
-    return closed_loop_graph(world=task.world, seed=seed, sets=sets, path=task.graph)
+    return closed_loop_graph(world=task.world, seed=seed, sets=sets, path=task.graph, paths=task.paths)
 
 
 def learner_map(task: Task) -> tuple[list[float], list[int]]:
-    node = learning_graph(task).find_block(LEARNER)
-    p = node.block_class().Params(**node.params)
-    return list(p.thresholds), list(p.periods)
+    """The learning neuron's fixed map v -> p: its thresholds, and the period of each band."""
+    g = learning_graph(task)
+    thresholds, periods = (param_value(g, path) for path in P.LEARNER_MAP)
+    return list(thresholds), list(periods)
 
 
 def band_centre(task: Task, period: int) -> float:
@@ -97,8 +103,7 @@ def band_centre(task: Task, period: int) -> float:
 
 def current_scale(task: Task = SLOPE) -> float:
     """A per fraction of the current sensor's full scale (the error's unit)."""
-    node = learning_graph(task).find_block("controller.gait.current")
-    lo, hi = node.params["in_range"]
+    lo, hi = param_value(learning_graph(task), P.CURRENT_RANGE)
     return float(hi - lo)
 
 
@@ -114,23 +119,18 @@ def slope_current(job: tuple[int, float, int]) -> dict[str, Any]:
     (v = the gait's band on the slope, 0 and the tripod on level floor) walks onto the slope;
     measured from 5 s after the gait is first selected to the end."""
     period, seconds, seed = job
-    g = learning_graph(SLOPE, seed, sets=[(f"{LEARNER}.w0", [band_centre(SLOPE, period), 0.0]),
-                                          (f"{LEARNER}.learn", False)])
-    sim = g.build(seed=seed, probes=[SLOPE.sensor])
-    try:
-        rec = sim.run(ticks_for(g.dt, seconds))
-    finally:
-        close_robot(sim)
+    g = learning_graph(SLOPE, seed, sets=[(P.W0, [band_centre(SLOPE, period), 0.0]), (P.LEARN, False)])
+    rec = simulate(g, seconds, seed, probes=[SLOPE.sensor])
     p, on = rec[PERIOD][:, 0], rec[SLOPE.sensor][:, 0] > 0.5
     k = np.flatnonzero(on)
     sel = np.zeros(rec.ticks, bool)
     if len(k):
-        sel[k[0] + ticks_for(g.dt, 5.0):] = True
+        sel[k[0] + ticks_for(rec.dt, 5.0):] = True
     sel &= (p == period) & on
     return {"period": period, "gait": GAIT_NAMES.get(period, ""),
-            "mean_current_A": float(rec["robot.I"][sel, 0].mean()) if sel.any() else float("nan"),
+            "mean_current_A": float(rec[CURRENT][sel, 0].mean()) if sel.any() else float("nan"),
             "seconds_on_slope": float(sel.sum() * rec.dt),
-            "pitch_deg": float(np.degrees(np.median(rec["robot.IM"][sel, 0, 0]))) if sel.any() else float("nan")}
+            "pitch_deg": float(np.degrees(np.median(rec[P.INCLINE][sel, 0, 0]))) if sel.any() else float("nan")}
 
 
 def average_runs(runs: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
@@ -153,7 +153,7 @@ def converged_at(rec: Recording, task: Task) -> float | None:
     on = np.flatnonzero(rec[task.sensor][:, 0] > 0.5)
     if not len(on):
         return None
-    zero = rec[E][on, 0] == 0.0
+    zero = rec[ERROR][on, 0] == 0.0
     p = rec[PERIOD][on, 0]
     need = ticks_for(rec.dt, task.settle)
     run = 0
@@ -169,23 +169,19 @@ def run_experiment(task: Task, seconds: float, stop_when_converged: bool, sets: 
     """Experiment 1 (``stop_when_converged``: up to ``seconds``, ending ``after`` s past
     convergence) or 2 (``seconds`` exactly); returns the recording, the convergence time and the
     simulator (its robot closed, its states kept)."""
-    g = learning_graph(task, seed, sets)
-    sim = g.build(seed=seed, probes=task.probes)
     parts, t_c = [], None
-    try:
-        chunk, total = ticks_for(g.dt, CHUNK_S), ticks_for(g.dt, seconds)
+    with learning_graph(task, seed, sets).build(seed=seed, probes=task.probes) as sim:
+        chunk, total = ticks_for(sim.dt, CHUNK_S), ticks_for(sim.dt, seconds)
         while sim.t < total:
             parts.append(sim.run(min(chunk, total - sim.t)))
             if stop_when_converged:
                 t_c = converged_at(Recording.concat(parts), task)
-                if t_c is not None and sim.t * g.dt >= t_c + task.settle + task.after:
+                if t_c is not None and sim.t * sim.dt >= t_c + task.settle + task.after:
                     break
-        rec = Recording.concat(parts)
-        if not stop_when_converged:
-            t_c = converged_at(rec, task)
-        return rec, t_c, sim
-    finally:
-        close_robot(sim)
+    rec = Recording.concat(parts)
+    if not stop_when_converged:
+        t_c = converged_at(rec, task)
+    return rec, t_c, sim
 
 
 def learn_and_reload(job: tuple[Task, Path, tuple, int]) -> dict[str, Any]:
@@ -194,12 +190,17 @@ def learn_and_reload(job: tuple[Task, Path, tuple, int]) -> dict[str, Any]:
 
     task, folder, sets, seed = job
     rec1, t_c, sim1 = run_experiment(task, task.max_seconds, True, sets, seed)
-    path = save_weights(folder / f"weights_{task.name}.yaml", sim1, LEARNER)
-    rec2, _, sim2 = run_experiment(task, task.reload_seconds, False,
-                                   [*sets, (f"{LEARNER}.weights_file", str(path))], seed + 1)
+    path = save_weights(folder / f"weights_{task.name}.yaml", sim1, LEARNER_BLOCK)
+    rec2, _, sim2 = run_experiment(task, task.reload_seconds, False, [*sets, (P.WEIGHTS_FILE, str(path))],
+                                   seed + 1)
     return {"task": task.name, "rec1": rec1, "rec2": rec2, "t_converged": t_c,
-            "w1": sim1.state[LEARNER]["w"][0].copy(), "w2": sim2.state[LEARNER]["w"][0].copy(),
+            "w1": learned_weights(sim1), "w2": learned_weights(sim2),
             "weights_file": path.name}
+
+
+def learned_weights(sim) -> np.ndarray:
+    """The learning neuron's weights (sensor, gyro) of instance 0 at the simulator's tick."""
+    return sim.state[LEARNER_BLOCK]["w"][0].copy()
 
 
 def steady(on: np.ndarray) -> np.ndarray:
@@ -219,27 +220,24 @@ def outcome(task: Task, rec1: Recording, rec2: Recording, t_c: float | None, w1,
     p2 = rec2[PERIOD][:, 0]
     at_once = bool(len(k) and np.all(p2[k] == learned))
     first = float(rec2.t[np.argmax(on2)] * rec2.dt) if on2.any() else None
-    w_loaded = rec2[W][0, 0]
+    w_loaded = rec2[WEIGHTS][0, 0]
     return {"task": task.name, "learned_period": learned, "learned_gait": GAIT_NAMES.get(learned, ""),
             "converged_s": t_c, "w_sensor": float(w1[0]), "w_gyro": float(w1[1]),
             "reload_sensor_on_s": first, "reload_selects_at_once": at_once,
             "reload_periods_while_on": sorted({int(x) for x in p2[k]}),
             "reload_weight_change": float(np.abs(w2 - w_loaded).max()),
-            "reload_error_max": float(np.abs(rec2[E][on2, 0]).max()) if on2.any() else 0.0}
+            "reload_error_max": float(np.abs(rec2[ERROR][on2, 0]).max()) if on2.any() else 0.0}
 
 
 # ----- the figure (Fig. 4B) ---------------------------------------------------------------------
 def plot_fig4b(task: Task, rec1: Recording, rec2: Recording, t_c: float | None, I_d: float | None,
                path: Path) -> None:
-    from .closed_loop import _pyplot
-
-    plt = _pyplot()
     gap = 8.0   # s of grey between the experiments: the robot placed back at the start
     t1, t2 = rec1.time, rec2.time + rec1.time[-1] + gap
     thresholds, periods = learner_map(task)
     rows = [("m", "TC R1"), ("s", "sensors"), ("w", "weights ω"), ("v", "v"), ("p", "period p"),
             ("e", "error e"), ("c", task.cost_label)]
-    fig, axes = plt.subplots(len(rows), 1, figsize=(12, 10), sharex=True,
+    fig, axes = pyplot().subplots(len(rows), 1, figsize=(12, 10), sharex=True,
                              gridspec_kw={"height_ratios": [1, 1, 1.3, 1.3, 1.2, 1, 1.3]})
     for t, rec, learning in ((t1, rec1, True), (t2, rec2, False)):
         on = rec[task.sensor][:, 0] > 0.5
@@ -249,14 +247,14 @@ def plot_fig4b(task: Task, rec1: Recording, rec2: Recording, t_c: float | None, 
                 ax.fill_between(t, 0, 1, where=mask, transform=ax.get_xaxis_transform(), color=colour,
                                 lw=0, step="post")
         ax_m, ax_s, ax_w, ax_v, ax_p, ax_e, ax_c = axes
-        ax_m.plot(t, rec[TC_R1][:, 0, 0], color="0.3", lw=0.5)
+        ax_m.plot(t, rec[MOTOR][:, 0, 0], color="0.3", lw=0.5)   # column 0: R1's TC joint
         ax_s.plot(t, rec[task.sensor][:, 0], color="tab:red", lw=0.8, label="s (learned sensor)" if learning else None)
         ax_s.plot(t, rec[task.other][:, 0], color="tab:blue", lw=0.6, label="s_g (gyro)" if learning else None)
-        ax_w.plot(t, rec[W][:, 0, 0], color="tab:red", lw=1.0, label="ω_s" if learning else None)
-        ax_w.plot(t, rec[W][:, 0, 1], color="tab:blue", lw=1.0, label="ω_g" if learning else None)
+        ax_w.plot(t, rec[WEIGHTS][:, 0, 0], color="tab:red", lw=1.0, label="ω_s" if learning else None)
+        ax_w.plot(t, rec[WEIGHTS][:, 0, 1], color="tab:blue", lw=1.0, label="ω_g" if learning else None)
         ax_v.plot(t, rec[V][:, 0], color="black", lw=0.8)
         ax_p.step(t, rec[PERIOD][:, 0], where="post", color="black", lw=0.8)
-        ax_e.plot(t, rec[E][:, 0], color="tab:purple", lw=0.8)
+        ax_e.plot(t, rec[ERROR][:, 0], color="tab:purple", lw=0.8)
         ax_c.plot(t, rec[task.cost][:, 0], color="0.5", lw=0.3)
         win = max(1, ticks_for(rec.dt, 5.0))
         smooth = np.convolve(rec[task.cost][:, 0], np.ones(win) / win, mode="same")
@@ -277,9 +275,7 @@ def plot_fig4b(task: Task, rec1: Recording, rec2: Recording, t_c: float | None, 
     ax_c.set_xlabel("t (s): experiment 1 (learning), grey: placed back, experiment 2 (stored weights)")
     fig.suptitle(f"Fig. 4B, {task.title}. Yellow: stimulus off; red: stimulus, learning; green: after "
                  "learning", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(fig, path, dpi=110)
 
 
 # ----- the experiment ---------------------------------------------------------------------------
@@ -312,10 +308,6 @@ def _call(job: tuple[Any, Any]) -> Any:
 @experiment("learning", "the learning neuron on an energy-hungry slope and against a predator (Fig. 4)", _args,
             results=True)
 def learning(args: argparse.Namespace) -> int:
-    from cpgflow.runtime import parse_set
-
-    from cpgflow.runtime.files import write_csv
-
     start = time.perf_counter()
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -325,7 +317,7 @@ def learning(args: argparse.Namespace) -> int:
     jobs_sets = {n: tuple(sets) for n in args.examples}
     if "slope" in args.examples:
         I_d = default_current(seed=args.seed)
-        jobs_sets["slope"] = (*sets, ("controller.gait.error.I_d", I_d / current_scale()))
+        jobs_sets["slope"] = (*sets, (P.DEFAULT_CURRENT, I_d / current_scale()))
     measure = ([(p, args.measure_seconds, s) for p in learner_map(SLOPE)[1] for s in range(args.measure_seeds)]
                if "slope" in args.examples else [])
     jobs = ([(learn_and_reload, (TASKS[n], out, jobs_sets[n], args.seed)) for n in args.examples]

@@ -22,12 +22,16 @@ import time
 from pathlib import Path
 from typing import Any
 
+from cpgflow.blocks.motor import CTR, LEGS
 from cpgflow.runtime import Recording
-from cpgflow.runtime.files import write_atomic
+from cpgflow.runtime.files import write_atomic, write_csv
 
-from . import experiment
-from .closed_loop import LEGS, _pyplot, close_robot, closed_loop_graph, ticks_for, world_of, write_run
-from .scenarios import EXTRA_PROBES, REFLEX, behaviour_trajectory_axes, behaviours, episodes, period_flags_axes
+from .closed_loop.graph import closed_loop_graph, simulate, world_of
+from .closed_loop.main_job import write_run
+from .closed_loop.paths import MOTOR, POSE
+from .figures import pyplot, save
+from .registry import experiment
+from .scenarios import EXTRA_PROBES, behaviour_trajectory_axes, behaviours, episodes, period_flags_axes
 
 WORLD = "parcours"
 #: 540 s: the robot rests at the lamp from 465-475 s on (seeds 0 and 1)
@@ -37,13 +41,11 @@ MIN_EPISODE_S = 3.0
 
 
 def run_parcours(seed: int = 0, seconds: float = SECONDS, world: str = WORLD, progress: bool = False):
+    """One run through ``world``: its recording (with the scenarios' detector flags), the world,
+    and the wall time."""
     g = closed_loop_graph(world=world, seed=seed)
-    sim = g.build(seed=seed, probes=list(dict.fromkeys([*g.probes, *EXTRA_PROBES])))
     start = time.perf_counter()
-    try:
-        rec = sim.run(ticks_for(g.dt, seconds), progress="parcours" if progress else False)
-    finally:
-        close_robot(sim)
+    rec = simulate(g, seconds, seed, probes=EXTRA_PROBES, progress="parcours" if progress else False)
     return rec, world_of(g), time.perf_counter() - start
 
 
@@ -58,11 +60,8 @@ def distinct(eps: list[tuple[str, float, float]]) -> list[str]:
 
 
 def plot_parcours(rec: Recording, world, path: Path) -> None:
-    from cpgflow.blocks.motor import CTR
-
-    plt = _pyplot()
     labels = behaviours(rec)
-    fig = plt.figure(figsize=(13, 8.5))
+    fig = pyplot().figure(figsize=(13, 8.5))
     gs = fig.add_gridspec(3, 1, height_ratios=[2.3, 2.2, 1.1])
     ax_top = fig.add_subplot(gs[0])
     ax_p = fig.add_subplot(gs[1])
@@ -71,17 +70,15 @@ def plot_parcours(rec: Recording, world, path: Path) -> None:
     ax_top.set_title("B: the parcours from above, the path coloured by the behaviour shown", fontsize=9, loc="left")
     period_flags_axes(ax_p, rec, labels)
     ax_p.set_title("the period chosen, the detector flags behind it, the behaviour (colour band)", fontsize=9, loc="left")
-    ctr = rec[REFLEX][:, 0][:, CTR]          # the CTr commands, −1 = leg down (stance)
+    ctr = rec[MOTOR][:, 0][:, CTR]          # the CTr commands, −1 = leg down (stance)
     t = rec.time
     ax_c.imshow((ctr.T < -0.99).astype(float), aspect="auto", cmap="Greys", vmin=0, vmax=1,
-                interpolation="nearest", extent=(t[0], t[-1] + rec.dt, 5.5, -0.5))
-    ax_c.set_yticks(range(6), LEGS, fontsize=7)
+                interpolation="nearest", extent=(t[0], t[-1] + rec.dt, len(LEGS) - 0.5, -0.5))
+    ax_c.set_yticks(range(len(LEGS)), LEGS, fontsize=7)
     ax_c.set_xlabel("t (s)", fontsize=8)
     ax_c.set_title("C: CTr motor signals (black: leg down, stance)", fontsize=9, loc="left")
-    fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(fig, path, dpi=110)
 
 
 def _args(p: argparse.ArgumentParser) -> None:
@@ -94,8 +91,7 @@ def write_parcours(out: Path, rec: Recording, world, seed: int) -> dict[str, Any
     """The parcours' behaviours (``behaviours.csv``, ``parcours.json``) and figure (``parcours.png``)."""
     out.mkdir(parents=True, exist_ok=True)
     eps = shown(rec)
-    x = rec["robot.pose"][:, 0, 0]
-    from cpgflow.runtime.files import write_csv
+    x = rec[POSE][:, 0, 0]
     write_csv(out / "behaviours.csv", ["behaviour", "start_s", "end_s", "x_m"],
               [[b, round(t0, 2), round(t1, 2), round(float(x[int(t0 / rec.dt)]), 3)] for b, t0, t1 in eps])
     kinds = distinct(eps)

@@ -18,7 +18,8 @@ from typing import Any
 
 from cpgflow.runtime.files import write_atomic
 
-from . import REGISTRY, experiment, run_parallel
+from .parallel import run_parallel
+from .registry import REGISTRY, experiment
 
 FIGURES = "results"
 

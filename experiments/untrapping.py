@@ -39,20 +39,25 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from cpgflow.runtime.files import write_atomic
+from cpgflow.blocks.motor import LEGS
+from cpgflow.runtime import parse_set
+from cpgflow.runtime.files import write_atomic, write_csv
 
-from . import experiment, run_parallel
-from .closed_loop import LEGS, PERIOD, POSE, close_robot, closed_loop_graph, contacts, footfall_axes, ticks_for
+from .closed_loop.graph import closed_loop_graph, simulate
+from .closed_loop.metrics import GAIT_NAMES, contacts
+from .closed_loop.paths import FEET, LOSING_CONTACT_OFF, LOSING_CONTACT_ON, PERIOD, POSE, SELECTOR_PERIODS
+from .closed_loop.plots import footfall_axes
+from .figures import pyplot, save
+from .parallel import run_parallel
+from .registry import experiment
 
 WORLD = "trap"
 #: the caught leg: R1, the leg of the paper's Fig. 3D
 LEG = 0
-FEET = "robot.feet"
 #: "losing ground contact" for a single caught leg [D]: on above 1.7 feet off on average over
 #: 3.7 s (caught: 2.0 at p = 5, 1.8 at p = 8; free on level floor: 1.45, 0.9), off below 1.5 (a
 #: freed robot in chaos reads 0.7-1.9, so chaos ends once its stepping has settled)
-CONTACT_SETS = (("controller.pre.losing_contact.threshold", 1.7),
-                ("controller.pre.losing_contact.release", 1.5))
+CONTACT_SETS = ((LOSING_CONTACT_ON, 1.7), (LOSING_CONTACT_OFF, 1.5))
 #: escaped: the base this far from the pit centre (no foot reaches the pit from there)
 AWAY_M = 0.40
 #: start-pose offset per seed: ±8 mm in x and y, ±2° of heading (the foot stays in the pit)
@@ -117,15 +122,11 @@ def run_trial(job: tuple[str | int, int, float, str, tuple]) -> dict[str, Any]:
 
     period, switch = None, ()
     if str(condition).startswith(SWITCH):   # the normal controller, a periodic gait instead of chaos
-        switch = (("controller.gait.selector.periods", {"losing_contact": int(str(condition)[len(SWITCH):])}),)
+        switch = ((SELECTOR_PERIODS, {"losing_contact": int(str(condition)[len(SWITCH):])}),)
     elif condition != CHAOS:
         period = int(condition)
     g = closed_loop_graph(world=world, period=period, seed=seed, sets=[*CONTACT_SETS, *switch, *sets])
-    sim = g.build(seed=seed, probes=[FEET])
-    try:
-        rec = sim.run(ticks_for(g.dt, seconds))
-    finally:
-        close_robot(sim)
+    rec = simulate(g, seconds, seed, probes=[FEET])
     trap = Trap.of(load_world(world))
     freed, escaped = escape_times(rec, trap)
     p = rec[PERIOD][:, 0]
@@ -151,7 +152,6 @@ def run_trials(conditions: Sequence[str | int], seeds: Sequence[int], seconds: f
 
 # ----- the table and the figure -----------------------------------------------------------------
 def label(condition: str) -> str:
-    from .closed_loop import GAIT_NAMES
     if condition == CHAOS:
         return "chaos (normal controller: losing contact → p = 0)"
     if condition.startswith(SWITCH):
@@ -212,10 +212,7 @@ def markdown_table(summary: Sequence[dict[str, Any]], seconds: float) -> str:
 def plot_contacts(chaos: dict[str, Any], periodic: dict[str, Any], kerb: float, path: Path) -> None:
     """Fig. 3D, E: the foot contacts of one seed with chaos and with a periodic gait, the period
     and the height of the caught foot."""
-    from .closed_loop import _pyplot
-
-    plt = _pyplot()
-    fig, axes = plt.subplots(6, 1, figsize=(11, 7.5), sharex=True,
+    fig, axes = pyplot().subplots(6, 1, figsize=(11, 7.5), sharex=True,
                              gridspec_kw={"height_ratios": [1, 4, 1.6, 1, 4, 1.6]})
     for k, (r, letter) in enumerate(((chaos, "D"), (periodic, "E"))):
         ax_p, ax_fc, ax_z = axes[3 * k: 3 * k + 3]
@@ -239,9 +236,7 @@ def plot_contacts(chaos: dict[str, Any], periodic: dict[str, Any], kerb: float, 
     axes[-1].set_xlabel("t (s)")
     fig.suptitle(f"{LEGS[LEG]} caught in a pit (black: foot on the ground; red dashed: the kerb; green: "
                  "leg freed (dotted), robot escaped (solid))", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    save(fig, path)
 
 
 def pick_pair(rows: Sequence[dict[str, Any]], periodic: str) -> tuple[dict[str, Any], dict[str, Any]]:
@@ -286,10 +281,6 @@ def _args(p: argparse.ArgumentParser) -> None:
 @experiment("untrapping", "a leg caught in a hole: chaos frees it, periodic gaits do not (Fig. 3D, E)", _args,
             results=True)
 def untrapping(args: argparse.Namespace) -> int:
-    from cpgflow.runtime import parse_set
-
-    from cpgflow.runtime.files import write_csv
-
     start = time.perf_counter()
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -305,7 +296,7 @@ def untrapping(args: argparse.Namespace) -> int:
     if pair:
         plot_contacts(*pair, kerb_height(args.world), out / "untrapping.png")
     sets = ", ".join(f"`{k} = {v}`" for k, v in CONTACT_SETS)
-    write_atomic(out / "summary.md", 
+    write_atomic(out / "summary.md",
         "## Self-untrapping (paper Fig. 3D, E)\n\n"
         f"World `{args.world}`: the right front foot starts in a pit 8 cm wide and 10 cm deep behind a "
         f"{100 * kerb_height(args.world):.2f} cm kerb; {args.seeds} seeds (sensor noise and a start offset of "
