@@ -10,7 +10,10 @@ import math
 
 import numpy as np
 
+from cpgflow.blocks.selector import DEFAULT_PERIOD, TABLE_1
+
 from ..closed_loop import LEGS, contacts, cycle_ticks, speed
+from .behaviour import WALKING, walking
 from .events import turn_back, turn_over
 from .model import Check, Event, Run, scenario, share
 from .paths import FEET_OFF, REFLEX, ROBOT_UD, TARGETS
@@ -33,20 +36,22 @@ LEVEL = dict(settle_s=8.0, min_share=0.95, gait_from_s=12.0, max_pair_lag=0.1, m
              min_forward_m=0.3)
 
 
-@scenario("level_floor", "Level floor", "scenario_level", 40.0, "p = 5, tetrapod gait")
+@scenario("level_floor", "Level floor", "scenario_level", 40.0,
+          f"p = {TABLE_1['level_floor']}, tetrapod gait")
 def judge_level_floor(run: Run, t=LEVEL):
     """Walking on level floor: the selector settles on p = 5 and the footfall (the foot contact
     sensors, not the commands) is a tetrapod: three diagonal pairs R3+L2, R2+L1, R1+L3, each
     stepping together, a third of a stride after each other."""
-    p5 = share(run.p[run.k(t["settle_s"]):] == 5)
+    p = TABLE_1["level_floor"]
+    on_p = share(run.p[run.k(t["settle_s"]):] == p)
     on = contacts(run.rec)[run.k(t["gait_from_s"]):].astype(float)
-    ph = dict(zip(LEGS, _phases(on, cycle_ticks(5))))
+    ph = dict(zip(LEGS, _phases(on, cycle_ticks(p))))
     pairs = (("R3", "L2"), ("R2", "L1"), ("R1", "L3"))
     pair_lag = max(_apart(ph[a], ph[b]) for a, b in pairs)
     mid = sorted(((ph[a] + ph[b] + (1.0 if abs(ph[a] - ph[b]) > 0.5 else 0.0)) / 2) % 1.0 for a, b in pairs)
     gaps = [(mid[1] - mid[0]), (mid[2] - mid[1]), (1.0 + mid[0] - mid[2])]
     spacing = max(abs(g - 1 / 3) for g in gaps)
-    return [Check("share of p = 5 after settling", p5, ">=", t["min_share"]),
+    return [Check(f"share of p = {p} after settling", on_p, ">=", t["min_share"]),
             Check("diagonal pairs: largest phase lag (cycles)", pair_lag, "<=", t["max_pair_lag"]),
             Check("pairs a third of a stride apart: largest error (cycles)", spacing, "<=",
                   t["max_spacing_error"]),
@@ -76,29 +81,33 @@ def _wholly_on(run: Run, index: int) -> np.ndarray:
 SLOPE = dict(min_share=0.9, min_seconds_on=20.0, min_height_m=0.03)
 
 
-@scenario("up_slope", "Upward slope", "scenario_slope_up", 110.0, "p = 8, fast wave gait")
+@scenario("up_slope", "Upward slope", "scenario_slope_up", 110.0,
+          f"p = {TABLE_1['up_slope']}, fast wave gait")
 def judge_up_slope(run: Run, t=SLOPE):
     """Walking onto a 10° upward slope: while the robot stands wholly on the slope the period is 8,
     and it climbs. (At the foot of the slope the middle legs hang in the air: the feet-off
     detectors see rough ground, which also gives p = 8.)"""
+    p = TABLE_1["up_slope"]
     on = _wholly_on(run, 1)
     z = run.pose[:, 2]
     rise = float(z[on][-1] - z[on][0]) if on.any() else 0.0
     return [Check("seconds wholly on the slope", on.sum() * run.dt, ">=", t["min_seconds_on"]),
-            Check("share of p = 8 on the slope", share(run.p == 8, on), ">=", t["min_share"]),
+            Check(f"share of p = {p} on the slope", share(run.p == p, on), ">=", t["min_share"]),
             Check("climbed on the slope (m)", rise, ">=", t["min_height_m"])]
 
 
-@scenario("down_slope", "Downward slope", "scenario_slope_down", 80.0, "p = 6, transition gait")
+@scenario("down_slope", "Downward slope", "scenario_slope_down", 80.0,
+          f"p = {TABLE_1['down_slope']}, transition gait")
 def judge_down_slope(run: Run, t=SLOPE):
     """Walking down a 10° slope: while the robot stands wholly on the slope the period is 6, and
     it walks down. (At the crest the front and hind legs hang in the air: rough ground for the
     feet-off detectors, or for a few seconds even lost ground contact.)"""
+    p = TABLE_1["down_slope"]
     on = _wholly_on(run, 1)
     z = run.pose[:, 2]
     descent = float(z[on][0] - z[on][-1]) if on.any() else 0.0
     return [Check("seconds wholly on the slope", on.sum() * run.dt, ">=", t["min_seconds_on"]),
-            Check("share of p = 6 on the slope", share(run.p == 6, on), ">=", t["min_share"]),
+            Check(f"share of p = {p} on the slope", share(run.p == p, on), ">=", t["min_share"]),
             Check("descended on the slope (m)", descent, ">=", t["min_height_m"])]
 
 
@@ -106,15 +115,18 @@ def judge_down_slope(run: Run, t=SLOPE):
 ROUGH = dict(min_share=0.8, min_seconds_on=40.0, max_level_share=0.05)
 
 
-@scenario("rough", "Rough terrain (hole areas)", "scenario_rough", 110.0, "p = 8, fast wave gait")
+@scenario("rough", "Rough terrain (hole areas)", "scenario_rough", 110.0,
+          f"p = {TABLE_1['rough']}, fast wave gait")
 def judge_rough(run: Run, t=ROUGH):
     """Rough ground with holes: while the robot stands wholly on it the period is 8 (chaos, when
     the feet lose the ground, is Table 1's answer to a trap and allowed), and the tetrapod of level
     floor does not come back."""
+    p, level = TABLE_1["rough"], TABLE_1["level_floor"]
     on = _wholly_on(run, 1)
     return [Check("seconds wholly on rough ground", on.sum() * run.dt, ">=", t["min_seconds_on"]),
-            Check("share of p = 8 on rough ground", share(run.p == 8, on), ">=", t["min_share"]),
-            Check("share of p = 5 on rough ground", share(run.p == 5, on), "<=", t["max_level_share"])]
+            Check(f"share of p = {p} on rough ground", share(run.p == p, on), ">=", t["min_share"]),
+            Check(f"share of p = {level} on rough ground", share(run.p == level, on), "<=",
+                  t["max_level_share"])]
 
 
 # Losing ground contact -------------------------------------------------------------------------
@@ -129,7 +141,7 @@ def judge_losing_contact(run: Run, t=TRAP):
     flanks. Several feet off for seconds switch the control off; chaos moves the legs until they
     find the flanks, the robot climbs down and gets out: it ends past the ridge, walking with a
     periodic gait on its feet again."""
-    chaos = run.p == 0
+    chaos = run.p == TABLE_1["losing_contact"]
     onset = float(np.argmax(chaos) * run.dt) if chaos.any() else float("nan")
     ridge_start, _ = _segment_x(run.world, 1)
     _, ridge_end = _segment_x(run.world, 3)
@@ -139,7 +151,7 @@ def judge_losing_contact(run: Run, t=TRAP):
     return [Check("control off (chaos) after (s)", onset, "<=", t["max_onset_s"]),
             Check("seconds of chaos", chaos.sum() * run.dt, ">=", t["min_chaos_s"]),
             Check("base off the ridge at the end (m)", off_ridge, ">=", t["beyond_m"]),
-            Check(f"share of periodic gaits in the last {t['last_s']:g} s", share(run.p[last] > 1), ">=",
+            Check(f"share of periodic gaits in the last {t['last_s']:g} s", share(walking(run.p[last])), ">=",
                   t["min_periodic_share"]),
             Check("feet off the ground at the end (3.7 s mean)", float(run.rec[FEET_OFF][-1, 0]), "<=",
                   t["max_feet_off"])]
@@ -166,7 +178,7 @@ LIGHT = dict(min_share=0.9, min_turn_deg=15.0, approach_m=0.8, max_bearing_deg=2
 
 
 @scenario("light", "Light stimuli", "scenario_light", 70.0,
-          "p = 4, tripod gait and orienting toward the light")
+          f"p = {TABLE_1['light']}, tripod gait and orienting toward the light")
 def judge_light(run: Run, t=LIGHT):
     """A lamp 1.5 m away, 35° to the left: while the light is seen (and before it is strong) the
     period is 4, the heading turns toward the lamp (it faces the lamp when 0.8 m away), and the
@@ -175,7 +187,8 @@ def judge_light(run: Run, t=LIGHT):
     lit = run.flag("light") & ~run.flag("strong_light")
     k_near = int(np.argmax(dist < t["approach_m"])) if (dist < t["approach_m"]).any() else run.rec.ticks - 1
     turned = abs(bearing[0]) - abs(bearing[:k_near + 1]).min()
-    return [Check("share of p = 4 while light is seen", share(run.p == 4, lit), ">=", t["min_share"]),
+    p = TABLE_1["light"]
+    return [Check(f"share of p = {p} while light is seen", share(run.p == p, lit), ">=", t["min_share"]),
             Check("bearing error reduced by (deg)", turned, ">=", t["min_turn_deg"]),
             Check(f"bearing error {t['approach_m']:g} m from the lamp (deg)", abs(bearing[k_near]), "<=",
                   t["max_bearing_deg"]),
@@ -185,17 +198,19 @@ def judge_light(run: Run, t=LIGHT):
 STRONG = dict(min_share=0.95, still_s=10.0, max_still_m=0.01)
 
 
-@scenario("strong_light", "Strong light stimuli", "scenario_strong_light", 45.0, "p = 1, resting")
+@scenario("strong_light", "Strong light stimuli", "scenario_strong_light", 45.0,
+          f"p = {TABLE_1['strong_light']}, resting")
 def judge_strong_light(run: Run, t=STRONG):
     """A strong lamp ahead: the robot walks toward it (light), and where the light is strong the
     period is 1 and the robot stops."""
+    p = TABLE_1["strong_light"]
     strong = run.flag("strong_light")
     k0 = int(np.argmax(strong)) if strong.any() else run.rec.ticks
     after = slice(min(k0 + run.k(1.0), run.rec.ticks), None)
     last = run.pose[-run.k(t["still_s"]):, :2]
     moved = float(np.hypot(*(last[-1] - last[0]))) if len(last) else float("nan")
     return [Check("seconds of strong light", strong.sum() * run.dt, ">=", t["still_s"] + 5.0),
-            Check("share of p = 1 in strong light", share(run.p[after] == 1), ">=", t["min_share"]),
+            Check(f"share of p = {p} in strong light", share(run.p[after] == p), ">=", t["min_share"]),
             Check(f"moved in the last {t['still_s']:g} s (m)", moved, "<=", t["max_still_m"])]
 
 
@@ -203,7 +218,8 @@ def judge_strong_light(run: Run, t=STRONG):
 OBST = dict(min_turn_deg=30.0, min_clearance_m=0.0, past_m=0.3)
 
 
-@scenario("obstacles", "Obstacles", "scenario_obstacles", 90.0, "any of p = 4, 5, 6, 8, 9; orienting away",
+@scenario("obstacles", "Obstacles", "scenario_obstacles", 90.0,
+          f"any of p = {', '.join(map(str, WALKING))}; orienting away",
           watch_obstacles=True)
 def judge_obstacles(run: Run, t=OBST):
     """A box ahead and walls to the sides: the robot turns away from what its front IR sensors see,
@@ -215,7 +231,7 @@ def judge_obstacles(run: Run, t=OBST):
             Check("largest heading change (deg)", float(np.degrees(np.ptp(yaw))), ">=", t["min_turn_deg"]),
             Check("base beyond the first box (m)", float(run.pose[:, 0].max() - box.position[0]), ">=",
                   t["past_m"]),
-            Check("share of walking periods", share(np.isin(run.p, (4, 5, 6, 8, 9))), ">=", 0.95)]
+            Check("share of walking periods", share(walking(run.p)), ">=", 0.95)]
 
 
 # Upside-down ------------------------------------------------------------------------------------
@@ -260,10 +276,11 @@ PRED = dict(min_share=0.95, min_speedup=1.3, min_away_m=0.1)
 def _judge_predator(run: Run, t=PRED):
     attack = run.world.predators[0]
     k0 = run.k(attack.time)
-    escaping = run.p[k0:] == 4
+    p = TABLE_1["predator"]
+    escaping = run.p[k0:] == p
     if escaping.any():                                                 # the escape starts ...
         k0 += int(np.argmax(escaping))
-        rest = run.p[k0:] == 4
+        rest = run.p[k0:] == p
         k1 = k0 + (int(np.argmin(rest)) if not rest.all() else len(rest))   # ... and ends
     else:
         k1 = k0 + 1
@@ -277,7 +294,7 @@ def _judge_predator(run: Run, t=PRED):
     src = run.pose[k0, :2] + 0.5 * np.array([math.cos(yaw0), math.sin(yaw0)])
     away = float(np.hypot(*(run.pose[k1 - 1, :2] - src)) - np.hypot(*(run.pose[k0, :2] - src)))
     active = slice(k0 + run.k(0.5), run.k(attack.time + attack.duration))
-    return [Check("share of p = 4 during the attack", share(run.p[active] == 4), ">=", t["min_share"]),
+    return [Check(f"share of p = {p} during the attack", share(run.p[active] == p), ">=", t["min_share"]),
             Check("seconds of escape", (k1 - k0) * run.dt, ">=", attack.duration),
             Check("speed while escaping / before the attack", pace(k0, k1 - 1) / max(pace(kb, k0), 1e-9),
                   ">=", t["min_speedup"]),
@@ -285,7 +302,7 @@ def _judge_predator(run: Run, t=PRED):
 
 
 @scenario("predator_aw", "Attack of a predator (auditory-wind)", "scenario_predator", 32.0,
-          "p = 4, tripod escape")
+          f"p = {TABLE_1['predator']}, tripod escape")
 def judge_predator_aw(run: Run):
     """A predator attacks from behind at 12 s (the auditory-wind detector, 2 s): the period is 4
     during the attack and for seconds after it, and while it escapes the robot moves away from
@@ -294,7 +311,7 @@ def judge_predator_aw(run: Run):
 
 
 @scenario("predator_ir7", "Attack of a predator (rear infra-red)", "scenario_predator_ir7", 32.0,
-          "p = 4, tripod escape")
+          f"p = {TABLE_1['predator']}, tripod escape")
 def judge_predator_ir7(run: Run):
     """Something appears 0.3 m behind the robot at 12 s (seen only by the rear IR7 sensor; the
     auditory-wind detector stays silent): as for the auditory attack."""
@@ -305,11 +322,13 @@ def judge_predator_ir7(run: Run):
 DEFAULT = dict(settle_s=10.0, min_share=0.95, min_forward_m=0.1)
 
 
-@scenario("default", "Default (no specific input)", "scenario_default", 40.0, "p = 9, slow wave gait")
+@scenario("default", "Default (no specific input)", "scenario_default", 40.0,
+          f"p = {DEFAULT_PERIOD}, slow wave gait")
 def judge_default(run: Run, t=DEFAULT):
     """A gentle 4° incline in the dark: not level floor (released above 2.9°), not a slope
     (released below 5.2°), nothing else sensed: the default period 9, the slow wave, walks up it."""
-    return [Check("share of p = 9 after settling", share(run.p[run.k(t["settle_s"]):] == 9), ">=",
+    p = DEFAULT_PERIOD
+    return [Check(f"share of p = {p} after settling", share(run.p[run.k(t["settle_s"]):] == p), ">=",
                   t["min_share"]),
             Check("forward (m)", speed(run.rec, t["settle_s"])["forward_m"], ">=", t["min_forward_m"])]
 

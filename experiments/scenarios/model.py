@@ -8,6 +8,7 @@ from typing import Any, Callable
 
 import numpy as np
 
+from cpgflow.blocks.selector import THRESHOLD
 from cpgflow.runtime import Recording
 from cpgflow.runtime.errors import CpgflowError
 
@@ -111,7 +112,8 @@ class Run:
         return self.rec[POSE][:, 0]
 
     def flag(self, name: str) -> np.ndarray:
-        return self.rec[flag_key(name)][:, 0] > 0.5
+        """Whether the detector of Table 1's stimulus ``name`` is on, per tick."""
+        return self.rec[flag_key(name)][:, 0] > THRESHOLD
 
     def k(self, seconds: float) -> int:
         """The tick at ``seconds`` (clipped to the run)."""

@@ -7,13 +7,14 @@ from typing import Any
 
 import numpy as np
 
+from cpgflow.blocks.selector import STIMULI, THRESHOLD
 from cpgflow.runtime import Recording
 
 from ..closed_loop import contacts, draw_world, footfall_axes
 from ..figures import pyplot, save
-from .behaviour import BEHAVIOURS, behaviours, episodes
+from .behaviour import BEHAVIOURS, CHAOS, PERIODS, behaviours, episodes
 from .model import Run
-from .paths import FLAGS, PERIOD, POSE, flag_key
+from .paths import PERIOD, POSE, flag_key
 from .runner import verdict
 
 
@@ -54,9 +55,9 @@ def period_flags_axes(ax, rec: Recording, labels: np.ndarray | None = None) -> N
     """The period over time, with the active detector flags as bars below it."""
     t, p = rec.time, rec[PERIOD][:, 0]
     ax.step(t, p, where="post", color="black", lw=1)
-    ax.set_yticks([0, 1, 4, 5, 6, 8, 9], ["chaos", "1", "4", "5", "6", "8", "9"], fontsize=7)
-    for k, name in enumerate(FLAGS):
-        on = rec[flag_key(name)][:, 0] > 0.5
+    ax.set_yticks(PERIODS, ["chaos" if q == CHAOS else str(q) for q in PERIODS], fontsize=7)
+    for k, name in enumerate(STIMULI):
+        on = rec[flag_key(name)][:, 0] > THRESHOLD
         y = -1.0 - 0.7 * k
         if on.any():
             ax.fill_between(t, y - 0.25, y + 0.25, where=on, color="tab:gray", step="post", lw=0)
@@ -64,7 +65,7 @@ def period_flags_axes(ax, rec: Recording, labels: np.ndarray | None = None) -> N
     if labels is not None:
         for b, t0, t1 in episodes(labels, rec.dt):
             ax.axvspan(t0, t1, ymin=0.97, ymax=1.0, color=BEHAVIOURS.get(b, "0.7"), lw=0)
-    ax.set_ylim(-1.0 - 0.7 * len(FLAGS), 9.8)
+    ax.set_ylim(-1.0 - 0.7 * len(STIMULI), max(PERIODS) + 0.8)
     ax.set_xlim(t[0], t[-1])
     ax.set_ylabel("period p", fontsize=8)
     ax.tick_params(axis="x", labelsize=7)

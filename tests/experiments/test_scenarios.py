@@ -1,15 +1,19 @@
 """Table 1 of the paper in the closed loop: every scenario (experiments/scenarios/) passes its
 judge with the default seed and a second one, and the parcours shows at least eight behaviours in
 one run. Each scenario runs 32-150 s of simulated time (2-10 s of wall time); the parcours 540 s."""
+import itertools
 import json
 
 import numpy as np
 import pytest
 from conftest import interrupt_cli
 
+from cpgflow.blocks.selector import DEFAULT_PERIOD, PRIORITY, STIMULI, period_for
 from cpgflow.experiments.closed_loop import PERIOD
 from cpgflow.experiments.parcours import SECONDS, distinct, run_parcours, shown
-from cpgflow.experiments.scenarios import SCENARIOS, episodes
+from cpgflow.experiments.scenarios import SCENARIOS, behaviours, episodes
+from cpgflow.experiments.scenarios.behaviour import LABEL
+from cpgflow.experiments.scenarios.paths import U_L, U_R, flag_key
 from cpgflow.runtime import Recording
 from cpgflow.runtime.cli import main
 
@@ -49,6 +53,33 @@ def test_episodes_split_a_behaviour_sequence_and_drop_short_ones():
     labels = np.array(["a"] * 10 + ["b"] * 2 + ["a"] * 5, dtype=object)
     assert episodes(labels, 0.5) == [("a", 0.0, 5.0), ("b", 5.0, 6.0), ("a", 6.0, 8.5)]
     assert episodes(labels, 0.5, min_s=2.0) == [("a", 0.0, 5.0), ("a", 6.0, 8.5)]
+
+
+@pytest.mark.slow
+def _recording(periods, sensed=(), steering=False) -> Recording:
+    """One tick per period in ``periods``, the stimuli ``sensed`` on throughout, the orienting unit
+    steering or not."""
+    n = len(periods)
+    data = {PERIOD: np.asarray(periods, dtype=np.int64).reshape(n, 1),
+            U_L: np.full((n, 1), -0.5 if steering else -1.0), U_R: np.full((n, 1), -1.0)}
+    data.update({flag_key(s): np.full((n, 1), float(s in sensed)) for s in STIMULI})
+    return Recording(np.arange(n), data, 1 / 27)
+
+
+@pytest.mark.parametrize("sensed", [c for k in (0, 1, 2) for c in itertools.combinations(STIMULI, k)])
+def test_the_behaviour_shown_is_the_table_1_row_the_selector_chose(sensed):
+    """One or two stimuli sensed, the period the selector chooses for them: the behaviour is the
+    row of the one ranked first (upside-down keeps the period in use, here the default)."""
+    p = period_for(dict.fromkeys(sensed, True))
+    shown_ = behaviours(_recording([DEFAULT_PERIOD if p is None else p], sensed))[0]
+    first = min(sensed, key=PRIORITY.index) if sensed else "default"
+    assert shown_ == LABEL[first]
+
+
+def test_obstacles_are_avoided_below_the_light_and_above_the_terrain():
+    walking = behaviours(_recording([5], {"level_floor"}, steering=True))[0]
+    lit = behaviours(_recording([4], {"light"}, steering=True))[0]
+    assert (walking, lit) == ("orienting away from obstacles", "tripod toward the light")
 
 
 @pytest.mark.slow
