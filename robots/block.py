@@ -5,26 +5,85 @@ recordings and plots).
 In a graph file: ``type: AMOSWD06`` (graphs/amos_wd06_closed_loop.yaml closes the loop). The
 block has no direct feedthrough: its outputs at tick t are the readings after the physics of tick
 t-1 (the physics step is the delay), so a controller loop through it needs no extra UnitDelay.
-One graph tick is one control tick: set the graph's ``dt`` to the robot's ``control_dt``
-(``time_step * steps_per_tick``).
+One graph tick is one control tick: the block demands ``time_step * steps_per_tick`` seconds per
+tick (:meth:`AMOSWD06.tick_seconds`), and the graph's ``dt`` follows.
 
-The physics state lives in pybullet, not in the simulator's context: ``reset`` rebuilds the
-world(s), but a checkpoint or clone of the context does not copy the robot.
+The physics worlds are the simulator's, not the block's: :meth:`AMOSWD06.open_resource` opens
+one :class:`Robots` per simulator, one pybullet world per batch instance, which the simulator
+checkpoints, restores, clones, resets and closes with the rest of its context
+(``sim.resource("robot")[0]`` is instance 0's :class:`~cpgflow.robots.hexapod.Hexapod`).
+Importing this module does not import pybullet: a world is opened only when a simulator is built.
 """
+
 from __future__ import annotations
+
+import weakref
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from pydantic import BaseModel, Field
 
 from cpgflow.runtime import Block, In, Out, State, register
 
-from .hexapod import JOINT_NAMES, N_JOINTS, Hexapod, HexapodParams, Physics, Servo
-from .sensors import CHANNELS, SensorParams
+from .channels import CHANNELS, Noise, SensorParams
+from .model import JOINT_NAMES, N_JOINTS, HexapodParams, Physics, Servo
 
-POSE = Out("pose", shape=(4,), state="pose", unit="m, m, m, rad",
-           doc="ground truth, not a sensor: base x, y, z in the world and heading (yaw)")
-FEET = Out("feet", shape=(6, 3), state="feet", unit="m",
-           doc="ground truth, not a sensor: x, y, z of the feet R1, R2, R3, L1, L2, L3 in the world")
+if TYPE_CHECKING:
+    from .hexapod import Hexapod, HexapodState
+
+POSE = Out(
+    "pose",
+    shape=(4,),
+    state="pose",
+    unit="m, m, m, rad",
+    doc="ground truth, not a sensor: base x, y, z in the world and heading (yaw)",
+)
+FEET = Out(
+    "feet",
+    shape=(6, 3),
+    state="feet",
+    unit="m",
+    doc="ground truth, not a sensor: x, y, z of the feet R1, R2, R3, L1, L2, L3 in the world",
+)
+
+
+class Robots(Sequence["Hexapod"]):
+    """The robot block's resource: one :class:`~cpgflow.robots.hexapod.Hexapod` (its own pybullet
+    world) per batch instance. Its snapshot is one :class:`~cpgflow.robots.hexapod.HexapodState`
+    per instance, which restores into these robots or into another block's of the same parameters
+    (a clone's)."""
+
+    def __init__(self, robots: Sequence[Hexapod]):
+        self._robots = tuple(robots)
+
+    def __getitem__(self, k):
+        return self._robots[k]
+
+    def __len__(self) -> int:
+        return len(self._robots)
+
+    def snapshot(self) -> tuple[HexapodState, ...]:
+        return tuple(r.save_state() for r in self._robots)
+
+    def restore(self, snapshot: tuple[HexapodState, ...]) -> None:
+        if len(snapshot) != len(self._robots):
+            raise ValueError(f"a snapshot of {len(snapshot)} robots cannot restore {len(self._robots)}")
+        for robot, snap in zip(self._robots, snapshot):
+            robot.restore_state(snap)
+
+    def close(self) -> None:
+        for robot in self._robots:
+            robot.close()
+
+    def __repr__(self) -> str:
+        return f"Robots({len(self)} × {self._robots[0].world.name if self._robots else '-'})"
+
+
+def _like(model: type[BaseModel], name: str) -> Any:
+    """A field of one of the model's parameter classes, default and constraints included: the
+    block's parameters are those of robots/model.py, never typed twice."""
+    return model.model_fields[name]
 
 
 @register
@@ -35,59 +94,92 @@ class AMOSWD06(Block):
 
     class Params(BaseModel):
         world: str = Field("flat", description="a shipped world name or a world YAML file")
-        seed: int = Field(0, description="seed of the sensor noise")
-        noise: dict[str, float] = Field(default_factory=dict, description="noise std per channel")
-        time_step: float = Field(1 / 240, gt=0, description="physics step, s")
-        steps_per_tick: int = Field(8, ge=1, description="physics steps per graph tick")
-        solver_iterations: int = Field(50, ge=1, description="pybullet numSolverIterations")
-        leg_servo: Servo = Field(HexapodParams().leg_servo,
-                                 description="the 18 leg servos: force (N·m), velocity (rad/s), kp, kd")
-        gui: bool = False
+        seed: int = Field(0, description="seed of the sensor noise (instance k: seed + k)")
+        noise: Noise = Field(default_factory=dict, description="Gaussian noise std per channel, in its unit")
+        time_step: float = _like(Physics, "time_step")
+        steps_per_tick: int = _like(Physics, "steps_per_tick")
+        solver_iterations: int = _like(Physics, "solver_iterations")
+        leg_servo: Servo = _like(HexapodParams, "leg_servo")
+        gui: bool = Field(False, description="show instance 0 in the pybullet window (one per process)")
 
-    inputs = (In("targets", shape=(N_JOINTS,), unit="rad",
-                 doc="joint targets: " + ", ".join(JOINT_NAMES)),)
-    outputs = tuple(Out(c.name, shape=c.shape, state=c.name, unit=c.unit, doc=c.doc) for c in CHANNELS) + (POSE, FEET)
+    inputs = (In("targets", shape=(N_JOINTS,), unit="rad", doc="joint targets: " + ", ".join(JOINT_NAMES)),)
+    outputs = tuple(Out(c.name, shape=c.shape, state=c.name, unit=c.unit, doc=c.doc) for c in CHANNELS) + (
+        POSE,
+        FEET,
+    )
 
-    states = tuple(State(c.name, shape=c.shape) for c in CHANNELS) + (State("pose", shape=(4,)),
-                                                                      State("feet", shape=(6, 3)))
+    states = tuple(State(c.name, shape=c.shape) for c in CHANNELS) + (
+        State("pose", shape=(4,)),
+        State("feet", shape=(6, 3)),
+    )
 
     @property
     def control_dt(self) -> float:
-        """Seconds per graph tick: the graph's ``dt`` must be this."""
+        """Seconds per graph tick: ``time_step * steps_per_tick``."""
         return self.time_step * self.steps_per_tick
 
-    def initial_state(self) -> dict[str, np.ndarray]:
-        """(Re)build one robot per batch instance; their first readings are the initial state."""
-        self.close()
-        params = HexapodParams(physics=Physics(time_step=self.time_step, steps_per_tick=self.steps_per_tick,
-                                               solver_iterations=self.solver_iterations),
-                               leg_servo=self.leg_servo)
-        sensors = SensorParams(noise=self.noise)
-        self._robots = [Hexapod(self.world, params, sensors, seed=self.seed + k, gui=self.gui)
-                        for k in range(self.batch)]
-        state = {c.name: np.array([r.reading[c.name] for r in self._robots], dtype=float)
-                 .reshape(self.batch, *c.shape) for c in CHANNELS}
-        state["pose"] = np.array([r.pose() for r in self._robots])
-        state["feet"] = np.array([r.feet() for r in self._robots])
+    def tick_seconds(self) -> float:
+        return self.control_dt
+
+    def hexapod_params(self) -> HexapodParams:
+        return HexapodParams(
+            physics=Physics(
+                time_step=self.time_step,
+                steps_per_tick=self.steps_per_tick,
+                solver_iterations=self.solver_iterations,
+            ),
+            leg_servo=self.leg_servo,
+        )
+
+    def open_resource(self) -> Robots:
+        """One robot per batch instance in its own world; instance k's sensor noise is seeded
+        ``seed + k``."""
+        from .hexapod import Hexapod  # pybullet is imported here, when a simulator is built
+
+        params, sensors = self.hexapod_params(), SensorParams(noise=self.noise)
+        robots: list[Hexapod] = []
+        try:
+            for k in range(self.batch):
+                robots.append(Hexapod(self.world, params, sensors, seed=self.seed + k, gui=self.gui))
+        except BaseException:
+            for r in robots:
+                r.close()
+            raise
+        res = Robots(robots)
+        self._opened = weakref.ref(res)
+        return res
+
+    def initial_state(self, resource: Robots) -> dict[str, np.ndarray]:
+        """The robots' first readings (after loading, before any tick)."""
+        state = {
+            c.name: np.array([r.reading[c.name] for r in resource], dtype=float).reshape(self.batch, *c.shape)
+            for c in CHANNELS
+        }
+        state["pose"] = np.array([r.pose() for r in resource])
+        state["feet"] = np.array([r.feet() for r in resource])
         return state
 
-    def update(self, targets):
+    def update(self, targets, resource: Robots):
         if np.ndim(targets) == 1:  # single mode
-            robot = self._robots[0]
+            robot = resource[0]
             r = robot.step(targets)
             return (*(r[c.name] for c in CHANNELS), robot.pose(), robot.feet())
-        rs = [robot.step(t) for robot, t in zip(self._robots, targets)]
-        return (*(np.array([r[c.name] for r in rs]) for c in CHANNELS),
-                np.array([robot.pose() for robot in self._robots]),
-                np.array([robot.feet() for robot in self._robots]))
+        rs = [robot.step(t) for robot, t in zip(resource, targets)]
+        return (
+            *(np.array([r[c.name] for r in rs]) for c in CHANNELS),
+            np.array([robot.pose() for robot in resource]),
+            np.array([robot.feet() for robot in resource]),
+        )
+
+    # ----- transitional: remove once experiments/ uses sim.resource("robot") and sim.close() -----
+    @property
+    def _robots(self) -> Robots | tuple:
+        """The robots this block copy opened last (deprecated: ``sim.resource("robot")``)."""
+        ref = getattr(self, "_opened", None)
+        return (ref() if ref is not None else None) or ()
 
     def close(self) -> None:
-        for robot in getattr(self, "_robots", ()):
-            robot.close()
-        self._robots = []
-
-    def __del__(self):
-        try:
-            self.close()
-        except Exception:  # interpreter shutdown: pybullet may be gone already
-            pass
+        """Close the robots this block copy opened (deprecated: ``sim.close()``)."""
+        robots = self._robots
+        if robots:
+            robots.close()
