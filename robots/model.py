@@ -43,11 +43,18 @@ POSITION = {"1": "front", "2": "middle", "3": "hind"}
 #: (spec §5 [D]). TC: backward..forward; CTr: down (stance)..up (swing); FTi: flexed..extended.
 #: The TC windows are shifted forward for the front legs and backward for the hind legs (as on
 #: AMOS II), keeping 14 cm leg spacing free of foot collisions.
+#:
+#: FTi is held at the neutral 10° [D]. Six stiff legs on flat ground are statically
+#: indeterminate: a few mm of foot height decide which legs carry the body. With a full 0..20°
+#: window (1 cm of foot height, out of step with CTr: the FTi neurons put the foot lowest at
+#: lift-off) stance legs hovered half the time and the foot contacts read 3 of 6 feet off on level
+#: floor ("rough terrain"); with a 10° window (AMOS II's width) still 2.7. Held, a stance leg is
+#: on the ground 75-90 % of its stance (`cpgflow experiment gaits`).
 # fmt: off
 JOINT_WINDOWS: dict[str, dict[str, tuple[float, float]]] = {
-    "front":  {"TC": (-5.0, 35.0),  "CTr": (-25.0, 10.0), "FTi": (0.0, 20.0)},
-    "middle": {"TC": (-20.0, 20.0), "CTr": (-25.0, 10.0), "FTi": (0.0, 20.0)},
-    "hind":   {"TC": (-35.0, 5.0),  "CTr": (-25.0, 10.0), "FTi": (0.0, 20.0)},
+    "front":  {"TC": (-5.0, 35.0),  "CTr": (-25.0, 10.0), "FTi": (10.0, 10.0)},
+    "middle": {"TC": (-20.0, 20.0), "CTr": (-25.0, 10.0), "FTi": (10.0, 10.0)},
+    "hind":   {"TC": (-35.0, 5.0),  "CTr": (-25.0, 10.0), "FTi": (10.0, 10.0)},
 }
 # fmt: on
 
