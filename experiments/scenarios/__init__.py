@@ -28,7 +28,8 @@ nothing else is sensed.
 
 One idea per module, each importing only those above it:
 
-- ``paths.py``: every dotted path into the closed-loop graph the scenarios read;
+- ``paths.py``: every dotted path into the closed-loop graph the scenarios read, resolved when
+  :func:`run_scenario` loads the graph;
 - ``behaviour.py``: the behaviour shown at each tick, and its episodes;
 - ``model.py``: :class:`Scenario`, its registry (:func:`scenario`, :data:`SCENARIOS`), the
   :class:`Run` a judge reads and the :class:`Check` values it returns;

@@ -35,9 +35,9 @@ def main(args: argparse.Namespace) -> int:
     from cpgflow.runtime.files import write_atomic
     args.out.mkdir(parents=True, exist_ok=True)      # before the run: a bad --out fails at once
     stem = f"{args.name}" if args.seed == 0 else f"{args.name}_seed{args.seed}"
-    sets = [*parse_set(args.set), *((("robot.gui", True),) if args.gui else ())]
+    sets = parse_set(args.set)
     npz = args.out / f"{stem}.npz" if args.recording else None
-    run = run_scenario(args.name, args.seed, sets, progress=not args.quiet, keep_partial=npz)
+    run = run_scenario(args.name, args.seed, sets, progress=not args.quiet, keep_partial=npz, gui=args.gui)
     if npz is not None:
         run.rec.save(npz)
     v = verdict(run)

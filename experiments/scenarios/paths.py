@@ -1,22 +1,45 @@
-"""Every dotted path by which the scenarios reach into the closed-loop graph."""
+"""Every dotted path by which the scenarios reach into the closed-loop graph, resolved at load.
+
+The scenarios record the detector flags, the period, the orienting unit's outputs and the reflex's
+motor commands, and read the reflex's posture: each is a path into
+``graphs/amos_wd06_closed_loop.yaml`` and its subgraphs, written here and nowhere else.
+:func:`check` resolves them all with :func:`cpgflow.runtime.check_paths` as
+:func:`~.runner.run_scenario` loads the graph, so a renamed block fails at once, with the path,
+the file and line where it breaks and the closest name, before any physics runs.
+"""
 from __future__ import annotations
 
 from cpgflow.blocks.selector import STIMULI
+from cpgflow.runtime import Graph, check_paths
 
-from ..closed_loop import PERIOD, POSE  # noqa: F401  (the closed loop's own paths, read here too)
+from ..closed_loop import FC, PERIOD, POSE
 
+#: the robot block; its resource is the robot in its physics world
+ROBOT = "robot"
+ROBOT_UD = f"{ROBOT}.UD"                            # the upside-down sensor, 0/1
+TARGETS = "actuators.targets"                       # the 19 joint targets the robot receives, rad
+REFLEX = "controller.reflex.m"                      # the 18 motor commands after the reflex
+REFLEX_BLOCK = "controller.reflex.reflex"
+POSTURE = f"{REFLEX_BLOCK}.posture"                 # what the reflex holds while upside-down
+U_L, U_R = "controller.orient.u_L", "controller.orient.u_R"   # the orienting unit's steering
+FEET_OFF = "controller.pre.feet_off_slow.y"         # feet off the ground, 3.7 s mean
 #: the detector flags of preprocessing.yaml: Table 1's stimuli, by name
 FLAGS = STIMULI
-FEET_OFF = "controller.pre.feet_off_slow.y"
-REFLEX, REFLEX_BLOCK = "controller.reflex.m", "controller.reflex.reflex"
-U_L, U_R = "controller.orient.u_L", "controller.orient.u_R"
-ROBOT_UD = "robot.UD"
-TARGETS = "actuators.targets"
 
 
 def flag_key(name: str) -> str:
+    """The detector flag of Table 1's stimulus ``name``, 0/1."""
     return f"controller.pre.{name}.y"
 
 
-#: recorded besides the closed-loop graph's probes
-EXTRA_PROBES = [flag_key(n) for n in FLAGS] + [FEET_OFF]
+#: every output the scenarios read from a recording
+PORTS = (PERIOD, POSE, *FC, ROBOT_UD, TARGETS, REFLEX, U_L, U_R, FEET_OFF, *map(flag_key, FLAGS))
+#: every parameter they read
+PARAMS = (POSTURE,)
+#: recorded besides the graph's own probes: all the scenarios read, whatever the graph files probe
+EXTRA_PROBES = list(PORTS)
+
+
+def check(graph: Graph) -> None:
+    """Raise a located GraphError (all problems at once) unless ``graph`` has every path above."""
+    check_paths(graph, ports=PORTS, params=PARAMS, purpose=__name__)

@@ -9,23 +9,27 @@ import numpy as np
 
 from cpgflow.runtime import Recording
 
-from ..closed_loop import closed_loop_graph, ticks_for, world_of
+from ..closed_loop import GRAPH, closed_loop_graph, param_value, ticks_for, world_of
+from . import paths
 from .behaviour import behaviours
 from .events import ObstacleWatch
 from .model import Run, get, rounded
-from .paths import EXTRA_PROBES, REFLEX_BLOCK
 
 
 def run_scenario(name: str, seed: int = 0, sets: Sequence[tuple[str, Any]] = (), progress: bool = False,
-                 keep_partial: Path | None = None) -> Run:
-    """Run scenario ``name`` in the closed loop. ``keep_partial``: if the run fails or is
-    interrupted, what it recorded so far is saved there (``.npz``) before the error propagates."""
+                 keep_partial: Path | None = None, gui: bool = False, graph: str | Path = GRAPH) -> Run:
+    """Run scenario ``name`` in the closed loop ``graph`` (a variant of the shipped one: every
+    path of :mod:`.paths` must resolve in it, else a GraphError before any physics runs).
+    ``keep_partial``: if the run fails or is interrupted, what it recorded so far is saved there
+    (``.npz``) before the error propagates. ``gui``: watch it in the pybullet window."""
     sc = get(name)
-    g = closed_loop_graph(world=sc.world, seed=seed, sets=sets)
+    g = closed_loop_graph(world=sc.world, seed=seed, sets=sets, gui=gui, path=graph)
+    paths.check(g)
+    posture = np.resize(np.asarray(param_value(g, paths.POSTURE), dtype=float), 18)
     parts, t = [], 0
-    with g.build(seed=seed, probes=EXTRA_PROBES) as sim:
+    with g.build(seed=seed, probes=paths.EXTRA_PROBES) as sim:
         start = time.perf_counter()
-        robot = sim.blocks["robot"]._robots[0]
+        robot = sim.blocks[paths.ROBOT]._robots[0]   # TODO: sim.resource(paths.ROBOT)[0]
         watch = ObstacleWatch(robot) if sc.watch_obstacles else None
         ticks = ticks_for(sim.dt, sc.seconds)
         cuts = sorted({min(ticks, ticks_for(sim.dt, e.time)) for e in sc.events} | {ticks})
@@ -44,7 +48,6 @@ def run_scenario(name: str, seed: int = 0, sets: Sequence[tuple[str, Any]] = (),
                 if parts:
                     Recording.concat(parts).save(keep_partial)
             raise
-        posture = np.resize(np.asarray(sim.blocks[REFLEX_BLOCK].posture, dtype=float), 18)
     rec = Recording.concat(parts)
     run = Run(sc, seed, rec, world_of(g), posture=posture, wall_s=time.perf_counter() - start)
     if watch is not None:

@@ -3,18 +3,22 @@ judge with the default seed and a second one, and the parcours shows at least ei
 one run. Each scenario runs 32-150 s of simulated time (2-10 s of wall time); the parcours 540 s."""
 import itertools
 import json
+import shutil
+import time
+from pathlib import Path
 
 import numpy as np
 import pytest
 from conftest import interrupt_cli
 
+import cpgflow.graphs
 from cpgflow.blocks.selector import DEFAULT_PERIOD, PRIORITY, STIMULI, period_for
-from cpgflow.experiments.closed_loop import PERIOD
+from cpgflow.experiments.closed_loop import GRAPH, PERIOD
 from cpgflow.experiments.parcours import SECONDS, distinct, run_parcours, shown
-from cpgflow.experiments.scenarios import SCENARIOS, behaviours, episodes
+from cpgflow.experiments.scenarios import SCENARIOS, behaviours, episodes, run_scenario
 from cpgflow.experiments.scenarios.behaviour import LABEL
 from cpgflow.experiments.scenarios.paths import U_L, U_R, flag_key
-from cpgflow.runtime import Recording
+from cpgflow.runtime import Graph, GraphError, Recording
 from cpgflow.runtime.cli import main
 
 SEEDS = (0, 1)
@@ -47,6 +51,33 @@ def test_scenario_list_names_every_table_1_row(capsys):
 def test_unknown_scenario_is_an_error_that_lists_them(capsys):
     assert main(["scenario", "levelfloor"]) == 2
     assert "level_floor" in capsys.readouterr().err
+
+
+def test_a_renamed_detector_fails_at_load_with_its_path_and_line(tmp_path, monkeypatch):
+    """The light detector renamed in a copy of the closed loop's files: running a scenario on it
+    is a GraphError naming the path the scenarios read, where it breaks and the closest name,
+    in well under a second and before any simulator is built."""
+    shipped = Path(cpgflow.graphs.__file__).parent
+    for name in (GRAPH, "amos_wd06.yaml"):
+        shutil.copy(shipped / name, tmp_path / name)
+    pre = (shipped / "preprocessing.yaml").read_text(encoding="utf-8")
+    renamed = pre.replace("\n  light:\n", "\n  lamp:\n").replace("light: light.y", "light: lamp.y") \
+        .replace(" light.y,", " lamp.y,")
+    assert renamed.count("lamp") - pre.count("lamp") == 3    # the block, the output, the probe
+    (tmp_path / "preprocessing.yaml").write_text(renamed, encoding="utf-8")
+    Graph.load(tmp_path / GRAPH).validate()     # a good graph: only the path the scenarios read broke
+
+    def no_build(*args, **kw):
+        raise AssertionError("a simulator was built")
+    monkeypatch.setattr(Graph, "build", no_build)
+    start = time.perf_counter()
+    with pytest.raises(GraphError) as err:
+        run_scenario("light", graph=tmp_path / GRAPH)
+    assert time.perf_counter() - start < 1.0
+    message = str(err.value)
+    assert "cpgflow.experiments.scenarios.paths reads" in message and "'controller.pre.light.y'" in message
+    assert "no block 'light'" in message and "did you mean" in message
+    assert f"{tmp_path / 'amos_wd06.yaml'}:" in message, message
 
 
 def test_episodes_split_a_behaviour_sequence_and_drop_short_ones():
