@@ -8,6 +8,7 @@ The same runs from the command line, one per period:
 
     cpgflow run amos_wd06.yaml --set gait.selector.force=5 --ticks 3000 --record p5.npz
 """
+
 from __future__ import annotations
 
 import argparse
@@ -48,9 +49,9 @@ def main() -> None:
     fig, axes = plt.subplots(len(GAITS), 1, figsize=(9, 2.0 * len(GAITS)), sharex=True)
     for ax, (p, name) in zip(axes, GAITS.items()):
         ctr = ctr_commands(graph, p, args.transient, ticks)
-        for row, leg in enumerate(LEGS):
-            y0 = len(LEGS) - 1 - row            # R1 on top, L3 at the bottom
-            down = ctr[:, row] < -0.95          # stance: the swing gate holds −1 (leg down)
+        for row in range(len(LEGS)):
+            y0 = len(LEGS) - 1 - row  # R1 on top, L3 at the bottom
+            down = ctr[:, row] < -0.95  # stance: the swing gate holds −1 (leg down)
             ax.fill_between(t, y0 - 0.42, y0 + 0.42, where=down, color="#bcd4f0", lw=0, step="mid")
             ax.plot(t, y0 + 0.4 * ctr[:, row], color="#1f3f73", lw=0.9)
         ax.set_yticks(range(len(LEGS)), LEGS[::-1])

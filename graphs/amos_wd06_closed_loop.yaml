@@ -8,10 +8,9 @@
 #     ▲                                           │
 #     └───────────────────────────────────────────┘
 #
-# Rates: one tick is one control period of the robot, steps_per_tick physics steps of
-# time_step s; the graph's dt is derived from the robot block. 9 steps of 1/243 s = 1/27 s, the
-# controller's tick (amos_wd06.yaml, [G]), so its time constants in ticks mean the seconds its
-# files say.
+# Rates: one tick is one control period of the robot (steps_per_tick physics steps of
+# time_step s); the graph's dt is derived from the robot block: 1/27 s, the controller's tick
+# (amos_wd06.yaml, [G]), so its time constants in ticks mean the seconds its files say.
 #
 #   cpgflow run                                   # the main job: this graph in the parcours
 #   cpgflow run amos_wd06_closed_loop.yaml --ticks 270 --set controller.gait.selector.force=4
@@ -20,19 +19,15 @@ doc: AMOS-WD06 in pybullet, closed through the neural controller (Steingrube et 
 
 blocks:
   robot:
-    type: AMOSWD06                # world and noise seed: the main job's --world and --seed
+    # World and noise seed: the main job's --world and --seed. The physics rates and solver
+    # (9 steps of 1/243 s per tick, 20 solver iterations) and the compliant leg servos (position
+    # gain 0.1) are the model's defaults [D], each with its measured reason, in robots/model.py
+    # (Physics, HexapodParams.leg_servo).
+    type: AMOSWD06
     params:
-      time_step: 0.004115226337448559   # [D] 1/243 s physics step
-      steps_per_tick: 9           # [D] physics steps per control tick: 27 Hz control
-      solver_iterations: 20       # [D] pybullet numSolverIterations: 50 costs 40 % more time
-                                  # for the same gaits; at 10 the controller's share of the
-                                  # time passes 15 % (benchmarks/bench_closed_loop.py)
       noise: {FC1: 0.2, FC2: 0.2, FC3: 0.2, FC4: 0.2, FC5: 0.2, FC6: 0.2,   # [D] sensor noise
               LDR1: 1.0, LDR2: 1.0, IR1: 0.005, IR2: 0.005, IR3: 0.005,     # std in the channels'
               IR4: 0.005, IR7: 0.005, GR: 0.02, IM: 0.005, I: 0.05}         # units (N, lx, m, rad/s, rad, A)
-      # [D] servo position gain 0.1 (about 40 ms time constant; the model's default 0.3 is
-      # 14 ms): compliant legs share the load, and the tetrapod walks 40 % faster
-      leg_servo: {force: 2.5, velocity: 6.5, kp: 0.1, kd: 1.0}
     inputs: {targets: actuators.targets}
 
   sensors:

@@ -1,6 +1,7 @@
-# The robot's 20 sensor channels in physical units (robots/sensors.py) -> the normalised units
+# The robot's 20 sensor channels in physical units (robots/channels.py) -> the normalised units
 # the controller assumes (amos_wd06.yaml), so the controller stays robot-agnostic: swap this
-# file, not the controller, for another robot. Every scale is a [D] value of this project.
+# file, not the controller, for another robot. Every scale is a [D] value of this project (onto
+# [0, 1]: SensorScale's default out_range).
 #
 #   FC1..FC6  N (normal force on the foot)  -> [0, 1], 1 = foot on the ground
 #   LDR1/2    lx                            -> [0, 1] normalised intensity
@@ -58,29 +59,29 @@ outputs:
 blocks:
   # ---- foot contact: 0 N -> 0, 2 N and more -> 1. The 3.0 kg robot puts 4.9 N on each foot
   # standing and 6-10 N on a stance foot walking; a swinging foot reads 0 [D]
-  fc1: {type: SensorScale, params: {in_range: [0.0, 2.0], out_range: [0, 1]}, inputs: {x: inputs.FC1}}
-  fc2: {type: SensorScale, params: {in_range: [0.0, 2.0], out_range: [0, 1]}, inputs: {x: inputs.FC2}}
-  fc3: {type: SensorScale, params: {in_range: [0.0, 2.0], out_range: [0, 1]}, inputs: {x: inputs.FC3}}
-  fc4: {type: SensorScale, params: {in_range: [0.0, 2.0], out_range: [0, 1]}, inputs: {x: inputs.FC4}}
-  fc5: {type: SensorScale, params: {in_range: [0.0, 2.0], out_range: [0, 1]}, inputs: {x: inputs.FC5}}
-  fc6: {type: SensorScale, params: {in_range: [0.0, 2.0], out_range: [0, 1]}, inputs: {x: inputs.FC6}}
+  fc1: {type: SensorScale, params: {in_range: [0.0, 2.0]}, inputs: {x: inputs.FC1}}
+  fc2: {type: SensorScale, params: {in_range: [0.0, 2.0]}, inputs: {x: inputs.FC2}}
+  fc3: {type: SensorScale, params: {in_range: [0.0, 2.0]}, inputs: {x: inputs.FC3}}
+  fc4: {type: SensorScale, params: {in_range: [0.0, 2.0]}, inputs: {x: inputs.FC4}}
+  fc5: {type: SensorScale, params: {in_range: [0.0, 2.0]}, inputs: {x: inputs.FC5}}
+  fc6: {type: SensorScale, params: {in_range: [0.0, 2.0]}, inputs: {x: inputs.FC6}}
 
   # ---- light: 0 lx -> 0, 500 lx and more -> 1 [D]. A "normal" lamp (100 cd) gives 100 lx at
   # 1 m straight ahead (0.2) and 500 lx at 0.45 m; a "strong" one (1000 cd) 1.0 up to 1.4 m
-  ldr1: {type: SensorScale, params: {in_range: [0.0, 500.0], out_range: [0, 1]}, inputs: {x: inputs.LDR1}}
-  ldr2: {type: SensorScale, params: {in_range: [0.0, 500.0], out_range: [0, 1]}, inputs: {x: inputs.LDR2}}
+  ldr1: {type: SensorScale, params: {in_range: [0.0, 500.0]}, inputs: {x: inputs.LDR1}}
+  ldr2: {type: SensorScale, params: {in_range: [0.0, 500.0]}, inputs: {x: inputs.LDR2}}
 
   # ---- infra-red: proximity 1 − d/0.5 m [D]. Over the sensors' full 0.8 m the orienting turned
   # away from anything within 0.63 m, so the robot dithered in a 1.8 m wide corridor, and the rear
   # sensor took the ground behind for a predator at the foot of a slope; over 0.5 m the orienting
   # switches on at 0.39 m and the predator detector at 0.25 m
-  ir1: {type: SensorScale, params: {in_range: [0.5, 0.0], out_range: [0, 1]}, inputs: {x: inputs.IR1}}
-  ir2: {type: SensorScale, params: {in_range: [0.5, 0.0], out_range: [0, 1]}, inputs: {x: inputs.IR2}}
-  ir3: {type: SensorScale, params: {in_range: [0.5, 0.0], out_range: [0, 1]}, inputs: {x: inputs.IR3}}
-  ir4: {type: SensorScale, params: {in_range: [0.5, 0.0], out_range: [0, 1]}, inputs: {x: inputs.IR4}}
-  ir5: {type: SensorScale, params: {in_range: [0.5, 0.0], out_range: [0, 1]}, inputs: {x: inputs.IR5}}
-  ir6: {type: SensorScale, params: {in_range: [0.5, 0.0], out_range: [0, 1]}, inputs: {x: inputs.IR6}}
-  ir7: {type: SensorScale, params: {in_range: [0.5, 0.0], out_range: [0, 1]}, inputs: {x: inputs.IR7}}
+  ir1: {type: SensorScale, params: {in_range: [0.5, 0.0]}, inputs: {x: inputs.IR1}}
+  ir2: {type: SensorScale, params: {in_range: [0.5, 0.0]}, inputs: {x: inputs.IR2}}
+  ir3: {type: SensorScale, params: {in_range: [0.5, 0.0]}, inputs: {x: inputs.IR3}}
+  ir4: {type: SensorScale, params: {in_range: [0.5, 0.0]}, inputs: {x: inputs.IR4}}
+  ir5: {type: SensorScale, params: {in_range: [0.5, 0.0]}, inputs: {x: inputs.IR5}}
+  ir6: {type: SensorScale, params: {in_range: [0.5, 0.0]}, inputs: {x: inputs.IR6}}
+  ir7: {type: SensorScale, params: {in_range: [0.5, 0.0]}, inputs: {x: inputs.IR7}}
 
   # ---- body motion: the controller reads the tilt rate (yaw excluded, so turning on the spot
   # is not taken for rough ground) and the pitch

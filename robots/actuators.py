@@ -7,6 +7,7 @@ The joint windows are the robot model's, taken from their one definition (``JOIN
 wrapped by graphs/actuator_interface.yaml. Imports no pybullet: an open-loop run of the
 controller and its actuator interface needs no physics.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -14,10 +15,7 @@ from pydantic import BaseModel, Field, field_validator
 
 from cpgflow.runtime import Block, In, Out, register
 
-try:
-    from .model import JOINT_NAMES, JOINT_WINDOWS, window_arrays
-except ModuleNotFoundError:  # until robots/hexapod.py is split into robots/model.py (imports pybullet)
-    from .hexapod import JOINT_NAMES, JOINT_WINDOWS, window_arrays
+from .model import JOINT_NAMES, JOINT_WINDOWS, window_arrays
 
 #: per leg position (front, middle, hind), per joint (TC, CTr, FTi): (angle at m = −1, at m = +1), deg
 Windows = dict[str, dict[str, tuple[float, float]]]
@@ -38,8 +36,7 @@ class AMOSWD06Joints(Block):
     robot model's joint axes' job."""
 
     class Params(BaseModel):
-        windows: Windows = Field(JOINT_WINDOWS, description="joint windows [deg] per leg position and "
-                                 "joint; default: the robot model's JOINT_WINDOWS")
+        windows: Windows = Field(JOINT_WINDOWS, description="joint windows [deg]; default: the robot model's")
         backbone: float = Field(0.0, description="the held backbone joint angle [deg] ([G]: held still)")
 
         @field_validator("windows")
@@ -50,10 +47,17 @@ class AMOSWD06Joints(Block):
                 raise ValueError(f"windows must give exactly these joints ({need})")
             return windows
 
-    inputs = (In("m", shape=(len(JOINT_NAMES) - 1,), range=(-1.0, 1.0),
-                 doc="motor commands, legs R1..L3 × TC, CTr, FTi"),)
-    outputs = (Out("targets", shape=(len(JOINT_NAMES),), unit="rad",
-                   doc="joint targets: " + ", ".join(JOINT_NAMES)),)
+    inputs = (
+        In(
+            "m",
+            shape=(len(JOINT_NAMES) - 1,),
+            range=(-1.0, 1.0),
+            doc="motor commands, legs R1..L3 × TC, CTr, FTi",
+        ),
+    )
+    outputs = (
+        Out("targets", shape=(len(JOINT_NAMES),), unit="rad", doc="joint targets: " + ", ".join(JOINT_NAMES)),
+    )
 
     def configure(self):
         lo, hi = window_arrays(self.windows)

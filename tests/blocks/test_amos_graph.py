@@ -1,6 +1,7 @@
 """The AMOS-WD06 controller as graph files (graphs/amos_wd06.yaml and its subgraphs), run
 open-loop: forced periods give the published gaits, raw sensor patterns select the Table 1
 periods through the preprocessing, and the command line runs it from recorded inputs."""
+
 from __future__ import annotations
 
 import functools
@@ -10,6 +11,7 @@ import numpy as np
 import pytest
 
 from cpgflow.blocks.motor import CTR, LEGS
+from cpgflow.robots.channels import CHANNEL_NAMES
 from cpgflow.runtime import Graph
 from cpgflow.runtime.cli import main
 from cpgflow.runtime.fileformat import InputSpec
@@ -17,13 +19,11 @@ from cpgflow.runtime.plugins import graph_dirs
 
 GRAPH_FILES = sorted(graph_dirs()[0].glob("*.yaml"))
 AMOS = graph_dirs()[0] / "amos_wd06.yaml"
-SENSORS = ("FC1", "FC2", "FC3", "FC4", "FC5", "FC6", "GR", "IM", "LDR1", "LDR2", "IR7", "AW", "UD",
-           "IR1", "IR2", "IR3", "IR4", "IR5", "IR6", "I")
 
 
 def test_the_controller_reads_the_20_sensors_and_writes_the_18_motor_commands():
     g = Graph.load(AMOS)
-    assert sorted(g.inputs) == sorted(SENSORS)
+    assert sorted(g.inputs) == sorted(CHANNEL_NAMES)
     assert all(spec.default is not None and spec.doc for spec in g.inputs.values())
     flat = g.validate()
     assert list(flat.outputs) == ["m"] and flat.port_of(flat.outputs["m"]).shape == (18,)
@@ -39,6 +39,7 @@ def test_every_graph_file_validates_and_draws(path: Path, tmp_path, capsys):
 
 # ---- gaits at forced periods (spec §5) ---------------------------------------------------------
 
+
 def ctr_commands(p: int, ticks: int = 2500) -> np.ndarray:
     """The CTr motor commands (ticks, 6) of legs R1..L3, the period forced to p, no robot."""
     g = Graph.load(AMOS)
@@ -49,7 +50,7 @@ def ctr_commands(p: int, ticks: int = 2500) -> np.ndarray:
 def lag(ctr: np.ndarray, leg: str, ref: str, T: int) -> float:
     """How far leg runs behind ref, in cycles: the d that best gives leg(t) = ref(t − d), / T."""
     a, b = ctr[:, LEGS.index(leg)], ctr[:, LEGS.index(ref)]
-    err = [np.sum((a[-T:] - b[len(b) - T - d:len(b) - d]) ** 2) for d in range(T)]
+    err = [np.sum((a[-T:] - b[len(b) - T - d : len(b) - d]) ** 2) for d in range(T)]
     return int(np.argmin(err)) / T
 
 
@@ -66,7 +67,7 @@ def gait(p: int) -> tuple[int, np.ndarray, dict[str, float]]:
     """T, the CTr commands and each leg's lag behind R3, once the gait has locked."""
     T = p * (2 * p + 1)
     ctr = ctr_commands(p)
-    tail = ctr[-2 * T:]
+    tail = ctr[-2 * T :]
     assert np.allclose(tail[T:], tail[:T], atol=1e-9), f"p = {p}: not periodic with T = {T}"
     shorter = [k for k in range(1, T) if T % k == 0 and np.allclose(tail[k:], tail[:-k], atol=1e-6)]
     assert not shorter, f"p = {p}: period {shorter[0]} < T = {T}"
@@ -86,9 +87,9 @@ def test_neighbouring_legs_and_the_two_sides_lag_as_published(p):
 def test_p4_is_a_tripod():
     _, _, lags = gait(4)
     for leg in ("R1", "L2"):
-        assert cycles_apart(lags[leg], 0.0) < 0.05, leg       # in phase with R3
+        assert cycles_apart(lags[leg], 0.0) < 0.05, leg  # in phase with R3
     for leg in ("R2", "L1", "L3"):
-        assert cycles_apart(lags[leg], 0.5) < 0.05, leg       # in antiphase
+        assert cycles_apart(lags[leg], 0.5) < 0.05, leg  # in antiphase
 
 
 def test_p5_is_a_tetrapod():
@@ -117,8 +118,8 @@ def test_resting_p1_holds_every_leg_still_and_down():
 
 def test_period_is_forced_from_the_command_line(tmp_path, capsys):
     out = tmp_path / "p5.npz"
-    assert main(["run", str(AMOS), "--ticks", "50", "--set", "gait.selector.force=5",
-                 "--record", str(out), "-q"]) == 0
+    args = ["--ticks", "50", "--set", "gait.selector.force=5", "--record", str(out), "-q"]
+    assert main(["run", str(AMOS), *args]) == 0
     with np.load(out) as rec:
         assert (rec["gait.p"] == 5).all()
 
@@ -175,11 +176,11 @@ def test_selector_picks_the_table_1_period_from_raw_sensors(patterns_run, name):
 
 def test_the_predator_escape_outlasts_the_attack():
     aw = np.zeros(600)
-    aw[50:104] = 1.0                                              # a 2 s attack
+    aw[50:104] = 1.0  # a 2 s attack
     p = Graph.load(AMOS).build().run(600, inputs={"AW": aw})["gait.p"][:, 0]
-    assert (p[60:104] == 4).all()                                 # tripod escape at once
+    assert (p[60:104] == 4).all()  # tripod escape at once
     back = 104 + np.argmax(p[104:] != 4)
-    assert 6.5 < (back - 104) * 0.037 < 9.5 and p[back] == 5      # 8 s later: level floor again
+    assert 6.5 < (back - 104) * 0.037 < 9.5 and p[back] == 5  # 8 s later: level floor again
 
 
 def test_upside_down_holds_the_protective_posture(patterns_run):
@@ -192,24 +193,24 @@ def test_upside_down_holds_the_protective_posture(patterns_run):
 
 # ---- open-loop runs from recorded sensor signals --------------------------------------------
 
+
 def test_open_loop_run_from_an_input_file_records_the_motor_commands(tmp_path, capsys):
     ticks = 400
-    light = np.where(np.arange(ticks) >= 200, 0.9, 0.0)              # a strong lamp at tick 200
+    light = np.where(np.arange(ticks) >= 200, 0.9, 0.0)  # a strong lamp at tick 200
     sensors = tmp_path / "sensors.npz"
     np.savez(sensors, LDR1=light, LDR2=light, FC1=np.ones(ticks))
     out = tmp_path / "out.npz"
-    assert main(["run", str(AMOS), "--ticks", str(ticks), "--input", str(sensors),
-                 "--record", str(out), "-q"]) == 0
+    args = ["--input", str(sensors), "--record", str(out), "-q"]
+    assert main(["run", str(AMOS), "--ticks", str(ticks), *args]) == 0
     with np.load(out) as rec:
         m, p = rec["reflex.m"], rec["gait.p"][:, 0]
         assert m.shape == (ticks, 1, 18)
-        assert p[199] == 5 and p[-1] == 1                           # level floor, then resting
+        assert p[199] == 5 and p[-1] == 1  # level floor, then resting
         assert np.ptp(m[150:200, 0, CTR]) > 1.0 and np.ptp(m[-50:, 0], axis=0).max() == 0.0
 
     # one recorded column per batch instance: (ticks, batch)
     np.savez(sensors, IM=np.stack([np.zeros(ticks), np.full(ticks, 0.2)], axis=1))
-    assert main(["run", str(AMOS), "--ticks", "100", "--batch", "2", "--input", str(sensors),
-                 "--record", str(out), "-q"]) == 0
+    assert main(["run", str(AMOS), "--ticks", "100", "--batch", "2", *args]) == 0
     with np.load(out) as rec:
         assert rec["reflex.m"].shape == (100, 2, 18)
         assert rec["gait.p"][-1].tolist() == [5, 8]
@@ -217,11 +218,11 @@ def test_open_loop_run_from_an_input_file_records_the_motor_commands(tmp_path, c
 
 def test_learning_variant_learns_the_slope_weight_only():
     g = Graph.load(graph_dirs()[0] / "amos_wd06_learning.yaml")
-    g.set_param("gait.error.I_d", 0.1)   # 2 A, in the current sensor's units (20 A full scale)
+    g.set_param("gait.error.I_d", 0.1)  # 2 A, in the current sensor's units (20 A full scale)
     ticks = 1200
     rec = g.build().run(ticks, inputs={"IM": np.full(ticks, 0.2), "I": np.full(ticks, 5.0)})
     w, p = rec["gait.learner.w"][:, 0], rec["gait.p"][:, 0]
     eligibility = g.find_block("gait.learner").params["eligibility"]
-    assert np.all(w[: eligibility, 0] == 0.0)            # the slope sensor not yet on for a whole window
-    assert w[-1, 0] > 0.3 and w[-1, 1] == 0.0            # then ω_IM grows, ω_GR (no gyro signal) not
-    assert p[0] == 4 and np.all(np.diff(p) >= 0) and p[-1] > 5   # v walks up the map v -> p
+    assert np.all(w[:eligibility, 0] == 0.0)  # the slope sensor not yet on for a whole window
+    assert w[-1, 0] > 0.3 and w[-1, 1] == 0.0  # then ω_IM grows, ω_GR (no gyro signal) not
+    assert p[0] == 4 and np.all(np.diff(p) >= 0) and p[-1] > 5  # v walks up the map v -> p
