@@ -17,6 +17,7 @@ Importing this module does not import pybullet: a world is opened only when a si
 
 from __future__ import annotations
 
+import copy
 import weakref
 from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
@@ -83,7 +84,7 @@ class Robots(Sequence["Hexapod"]):
 def _like(model: type[BaseModel], name: str) -> Any:
     """A field of one of the model's parameter classes, default and constraints included: the
     block's parameters are those of robots/model.py, never typed twice."""
-    return model.model_fields[name]
+    return copy.copy(model.model_fields[name])
 
 
 @register
@@ -171,15 +172,9 @@ class AMOSWD06(Block):
             np.array([robot.feet() for robot in resource]),
         )
 
-    # ----- transitional: remove once experiments/ uses sim.resource("robot") and sim.close() -----
+    # ----- transitional: remove once experiments/scenarios uses sim.resource("robot") -----------
     @property
     def _robots(self) -> Robots | tuple:
         """The robots this block copy opened last (deprecated: ``sim.resource("robot")``)."""
         ref = getattr(self, "_opened", None)
         return (ref() if ref is not None else None) or ()
-
-    def close(self) -> None:
-        """Close the robots this block copy opened (deprecated: ``sim.close()``)."""
-        robots = self._robots
-        if robots:
-            robots.close()

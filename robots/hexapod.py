@@ -129,9 +129,21 @@ class Hexapod:
         seed: int = 0,
         gui: bool = False,
     ):
-        self.params = p = params or HexapodParams()
+        self.params = params or HexapodParams()
         self.world = _worlds.resolve(world)
+        self._observers: list[Observer] = []
+        self._wall0: float | None = None
+        #: snapshot serial -> its in-memory pybullet state (None: restored once, from its image)
+        self._states: OrderedDict[int, int | None] = OrderedDict()
         self.cid = cid = self._connect(gui)
+        try:
+            self._build(cid, sensors or SensorParams(), seed)
+        except BaseException:
+            self.close()
+            raise
+
+    def _build(self, cid: int, sensors: SensorParams, seed: int) -> None:
+        p = self.params
         pybullet.setPhysicsEngineParameter(
             fixedTimeStep=p.physics.time_step,
             numSubSteps=0,
@@ -145,11 +157,8 @@ class Hexapod:
         self.lower, self.upper = p.limits()
         self.tick = 0
         self.targets = p.neutral_pose()
-        self.sensors = Sensors(self, sensors or SensorParams(), seed=seed)
+        self.sensors = Sensors(self, sensors, seed=seed)
         self.reading = self.sensors.read()
-        self._observers: list[Observer] = []
-        self._wall0: float | None = None
-        self._states: OrderedDict[int, int | None] = OrderedDict()
         self._model = (self.world, self.params, self.sensors.params)
 
     def _connect(self, gui: bool) -> int:
@@ -379,7 +388,7 @@ class Hexapod:
         self.sensors.rng.bit_generator.state = snap.noise
         self.env.restore_state(snap.env)
         for fn, state in snap.observers:
-            if fn in self._observers:
+            if any(fn is mine for mine in self._observers):
                 fn.restore_state(state)
         self._wall0 = None
         self._command(self.targets)  # the motors hold the last targets, as when it was saved

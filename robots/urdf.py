@@ -45,6 +45,17 @@ def _link(
     )
 
 
+def _cylinder(name: str, mass: float, radius: float, length: float, xyz, rpy=(0, 0, 0)) -> str:
+    return _link(
+        name,
+        mass,
+        _cyl_inertia(mass, radius, length),
+        f'<cylinder radius="{radius}" length="{length}"/>',
+        xyz,
+        rpy,
+    )
+
+
 def _joint(
     name: str,
     kind: str,
@@ -72,53 +83,33 @@ def _joint(
 def _leg_urdf(p: HexapodParams, leg: str, parent: str, mount: tuple[float, float, float]) -> Iterator[str]:
     lg, s = p.leg, (1.0 if leg[0] == "L" else -1.0)  # s: +1 left (+y), -1 right
     along_y = (math.pi / 2, 0, 0)  # cylinder axis z -> y
-    yield _link(
-        f"{leg}_coxa",
-        lg.coxa_mass,
-        _cyl_inertia(lg.coxa_mass, lg.coxa_radius, lg.coxa_length),
-        f'<cylinder radius="{lg.coxa_radius}" length="{lg.coxa_length}"/>',
-        (0, s * lg.coxa_length / 2, 0),
-        along_y,
+    # the segments: coxa and femur point outward (along ±y), the tibia down
+    yield _cylinder(
+        f"{leg}_coxa", lg.coxa_mass, lg.coxa_radius, lg.coxa_length, (0, s * lg.coxa_length / 2, 0), along_y
     )
-    yield _link(
+    yield _cylinder(
         f"{leg}_femur",
         lg.femur_mass,
-        _cyl_inertia(lg.femur_mass, lg.femur_radius, lg.femur_length),
-        f'<cylinder radius="{lg.femur_radius}" length="{lg.femur_length}"/>',
+        lg.femur_radius,
+        lg.femur_length,
         (0, s * lg.femur_length / 2, 0),
         along_y,
     )
-    yield _link(
-        f"{leg}_tibia",
-        lg.tibia_mass,
-        _cyl_inertia(lg.tibia_mass, lg.tibia_radius, lg.tibia_length),
-        f'<cylinder radius="{lg.tibia_radius}" length="{lg.tibia_length}"/>',
-        (0, 0, -lg.tibia_length / 2),
+    yield _cylinder(
+        f"{leg}_tibia", lg.tibia_mass, lg.tibia_radius, lg.tibia_length, (0, 0, -lg.tibia_length / 2)
     )
     r = lg.foot_radius
     yield _link(f"{leg}_foot", lg.foot_mass, (0.4 * lg.foot_mass * r * r,) * 3, f'<sphere radius="{r}"/>')
     # axes give the paper's signs on both sides: TC + forward, CTr + up, FTi + outward
-    yield _joint(f"{leg}_TC", "revolute", parent, f"{leg}_coxa", mount, (0, 0, -s), p.tc_limit, p.leg_servo)
-    yield _joint(
-        f"{leg}_CTr",
-        "revolute",
-        f"{leg}_coxa",
-        f"{leg}_femur",
-        (0, s * lg.coxa_length, 0),
-        (s, 0, 0),
-        p.ctr_limit,
-        p.leg_servo,
+    joints = (
+        ("TC", parent, "coxa", mount, (0, 0, -s), p.tc_limit),
+        ("CTr", f"{leg}_coxa", "femur", (0, s * lg.coxa_length, 0), (s, 0, 0), p.ctr_limit),
+        ("FTi", f"{leg}_femur", "tibia", (0, s * lg.femur_length, 0), (s, 0, 0), p.fti_limit),
     )
-    yield _joint(
-        f"{leg}_FTi",
-        "revolute",
-        f"{leg}_femur",
-        f"{leg}_tibia",
-        (0, s * lg.femur_length, 0),
-        (s, 0, 0),
-        p.fti_limit,
-        p.leg_servo,
-    )
+    for name, parent_link, child, xyz, axis, limit in joints:
+        yield _joint(
+            f"{leg}_{name}", "revolute", parent_link, f"{leg}_{child}", xyz, axis, limit, p.leg_servo
+        )
     yield _joint(f"{leg}_foot_joint", "fixed", f"{leg}_tibia", f"{leg}_foot", (0, 0, -lg.tibia_length))
 
 
