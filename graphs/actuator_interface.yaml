@@ -21,5 +21,5 @@ outputs:
 
 blocks:
   joints:
-    type: cpgflow.robots.actuators:AMOSWD06Joints   # windows: the robot model's
+    type: AMOSWD06Joints         # windows: the robot model's
     inputs: {m: inputs.m}
