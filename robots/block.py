@@ -150,8 +150,10 @@ class AMOSWD06(Block):
         self._opened = weakref.ref(res)
         return res
 
-    def initial_state(self, resource: Robots) -> dict[str, np.ndarray]:
+    def initial_state(self, resource: Robots | None = None) -> dict[str, np.ndarray]:
         """The robots' first readings (after loading, before any tick)."""
+        if resource is None:
+            raise TypeError("AMOSWD06.initial_state reads the robots the simulator opened: pass resource=")
         state = {
             c.name: np.array([r.reading[c.name] for r in resource], dtype=float).reshape(self.batch, *c.shape)
             for c in CHANNELS

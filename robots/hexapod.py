@@ -16,7 +16,7 @@ import sys
 import tempfile
 import time
 from collections import OrderedDict
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -96,7 +96,7 @@ class HexapodState:
     tick: int
     targets: np.ndarray  # the last joint targets (the motors hold them)
     reading: dict  # the last sensor reading
-    noise: dict  # the sensor-noise generator's bit-generator state
+    noise: Mapping[str, Any]  # the sensor-noise generator's bit-generator state
     env: EnvState  # the scripted events: predators' onset poses, which left, last time
     observers: tuple  # (observer, its saved state) for observers that save theirs
     serial: int  # identifies the snapshot in a robot's cache of in-memory states
@@ -135,7 +135,8 @@ class Hexapod:
         self._wall0: float | None = None
         #: snapshot serial -> its in-memory pybullet state (None: restored once, from its image)
         self._states: OrderedDict[int, int | None] = OrderedDict()
-        self.cid = cid = self._connect(gui)
+        self.cid: int | None = self._connect(gui)
+        cid = self.cid
         try:
             self._build(cid, sensors or SensorParams(), seed)
         except BaseException:
