@@ -29,7 +29,7 @@ def run_scenario(name: str, seed: int = 0, sets: Sequence[tuple[str, Any]] = (),
     parts, t = [], 0
     with g.build(seed=seed, probes=paths.EXTRA_PROBES) as sim:
         start = time.perf_counter()
-        robot = sim.blocks[paths.ROBOT]._robots[0]   # TODO: sim.resource(paths.ROBOT)[0]
+        robot = sim.resource(paths.ROBOT)[0]
         watch = ObstacleWatch(robot) if sc.watch_obstacles else None
         ticks = ticks_for(sim.dt, sc.seconds)
         cuts = sorted({min(ticks, ticks_for(sim.dt, e.time)) for e in sc.events} | {ticks})
