@@ -95,7 +95,7 @@ class Run:
     #: per tick: True while any part of the robot touches an obstacle; the closest distance, m
     touching: np.ndarray | None = None
     clearance: np.ndarray | None = None
-    #: the 18 commands the upside-down reflex holds (the controller's reflex block as built)
+    #: the 18 commands the upside-down reflex holds (its posture parameter, for every leg)
     posture: np.ndarray | None = None
     wall_s: float = 0.0
 

@@ -25,6 +25,7 @@ def run_scenario(name: str, seed: int = 0, sets: Sequence[tuple[str, Any]] = (),
     sc = get(name)
     g = closed_loop_graph(world=sc.world, seed=seed, sets=sets, gui=gui, path=graph)
     paths.check(g)
+    # the posture is given as TC, CTr, FTi for every leg, or as all 18 commands
     posture = np.resize(np.asarray(param_value(g, paths.POSTURE), dtype=float), 18)
     parts, t = [], 0
     with g.build(seed=seed, probes=paths.EXTRA_PROBES) as sim:
@@ -39,7 +40,7 @@ def run_scenario(name: str, seed: int = 0, sets: Sequence[tuple[str, Any]] = (),
                 if t in events:
                     events[t].action(robot)
                 if cut > t:
-                    parts.append(sim.run(cut - t, progress=f"{name}" if progress else False))
+                    parts.append(sim.run(cut - t, progress=name if progress else False))
                     t = cut
         except BaseException:
             if keep_partial is not None:
