@@ -62,19 +62,19 @@ class ChaosCPG(Block):
     kind = "neuron"
 
     class Params(BaseModel):
-        theta1: float = Field(-3.4, description="bias θ1 of neuron 1")
-        theta2: float = Field(3.8, description="bias θ2 of neuron 2")
-        w11: float = Field(-22.0, description="weight neuron 1 -> 1")
-        w12: float = Field(5.9, description="weight neuron 2 -> 1")
-        w21: float = Field(-6.6, description="weight neuron 1 -> 2")
-        w22: float = Field(0.0, description="weight neuron 2 -> 2")
-        lam: PerInstanceFloat = Field(0.05, description="adaptation rate λ of the control strength μ")
+        theta1: float = Field(-3.4, description="bias θ1 of neuron 1 [P]")
+        theta2: float = Field(3.8, description="bias θ2 of neuron 2 [P]")
+        w11: float = Field(-22.0, description="weight neuron 1 -> 1 [P]")
+        w12: float = Field(5.9, description="weight neuron 2 -> 1 [P]")
+        w21: float = Field(-6.6, description="weight neuron 1 -> 2 [P]")
+        w22: float = Field(0.0, description="weight neuron 2 -> 2 [P]")
+        lam: PerInstanceFloat = Field(0.05, description="adaptation rate λ of the control strength μ [P]")
         x0: Pair | list[Pair] = Field((0.0, 0.0), description="initial state (x1, x2), or one pair "
-                                      "per batch instance")
-        x_reset: Pair | None = Field((0.0, 0.0), description="state set on every change of p; "
-                                     "null keeps the state")
+                                      "per batch instance [G]")
+        x_reset: Pair | None = Field((0.0, 0.0), description="state set on every change of p, so "
+                                     "each gait comes out the same every time [G]; null keeps the state")
         lock_tol: float = Field(1e-3, gt=0, description="'locked' when ‖Δ‖₂ < lock_tol at a "
-                                "control tick")
+                                "control tick [D]")
 
         _arrays = field_validator("x0", mode="before")(_plain)
 

@@ -83,9 +83,10 @@ class LearningNeuron(Block):
         sensors: list[str] = Field(min_length=1, description="names of the sensor inputs (e.g. [IM, GR])")
         alpha: float = Field(0.001, ge=0.0, description="learning rate α ≪ 1 (per tick)")
         thresholds: list[float] = Field([0.2, 0.4, 0.6, 0.8], description="increasing levels of v at which "
-                                        "the next period is selected")
+                                        "the next period is selected [D]")
         periods: list[int] = Field([4, 5, 6, 8, 9], description="the period below the first threshold, "
-                                   "then one above each threshold (one more than thresholds)")
+                                   "then one above each threshold (one more than thresholds); default "
+                                   "the walking gaits [P], fastest first [D]")
         w0: list[float] | None = Field(None, description="initial weights, one per sensor (default 0)")
         weights_file: str | None = Field(None, description="YAML weight file to start from (relative to the "
                                          "working directory); sensors it does not name start from w0")

@@ -78,10 +78,10 @@ class DelayLine(Block):
     kind = "delay"
 
     class Params(BaseModel):
-        tau: int = Field(18, ge=0, description="delay between neighbouring legs of a side, ticks")
-        tau_L: int = Field(90, ge=0, description="extra delay of the left side, ticks")
+        tau: int = Field(18, ge=0, description="delay between neighbouring legs of a side, ticks [G]")
+        tau_L: int = Field(90, ge=0, description="extra delay of the left side, ticks [G]")
         initial: float = Field(0.0, description="buffer content before the first input (what the "
-                               "delayed legs read during the first τ_L + 2τ ticks)")
+                               "delayed legs read during the first τ_L + 2τ ticks) [D]")
 
     inputs = tuple(In(p.name, range=(-1.0, 1.0), doc=p.doc) for p in MotorNeurons.outputs)
     outputs = (Out("m", shape=(18,), range=(-1.0, 1.0), doc="motor commands, legs R1..L3 × TC, CTr, FTi"),)
@@ -127,7 +127,7 @@ class SwingGate(Block):
     through."""
 
     class Params(BaseModel):
-        stance: float = Field(-1.0, description="CTr command held while the signal falls (−1: leg down)")
+        stance: float = Field(-1.0, description="CTr command held while the signal falls (−1: leg down) [G]")
 
     inputs = (In("m", shape=(18,), range=(-1.0, 1.0), doc="motor commands"),)
     outputs = (Out("m", shape=(18,), range=(-1.0, 1.0), doc="motor commands, CTr gated"),)

@@ -58,8 +58,8 @@ class HysteresisNeuron(Block):
     kind = "neuron"
 
     class Params(BaseModel):
-        w_in: float = Field(5.0, description="input weight (foot contact: 5)")
-        w_self: float = Field(2.0, description="self-connection; > 1 gives hysteresis (foot contact: 2)")
+        w_in: float = Field(5.0, description="input weight (foot contact: 5 [G])")
+        w_self: float = Field(2.0, description="self-connection; > 1 gives hysteresis (foot contact: 2 [G])")
         b: float = Field(0.0, description="bias; shifts the switching points")
         y0: float = Field(0.0, description="initial activity")
 
@@ -85,7 +85,8 @@ class LowPassNeuron(Block):
 
     class Params(BaseModel):
         w_self: float = Field(0.9, ge=0.0, lt=1.0,
-                              description="self weight; time constant 1/(1 − w_self) ticks")
+                              description="self weight; time constant 1/(1 − w_self) ticks (0.9: 10 ticks, "
+                              "smooths the pitching of a stride [D])")
         rectify: bool = Field(False, description="low-pass |x| (an envelope) instead of x")
         y0: float = Field(0.0, description="initial activity")
 
@@ -115,7 +116,7 @@ class ThresholdDetector(Block):
     kind = "neuron"
 
     class Params(BaseModel):
-        threshold: float = Field(0.5, description="switch-on level")
+        threshold: float = Field(0.5, description="switch-on level (0.5: the middle of a 0/1 signal [D])")
         release: float | None = Field(None, description="switch-off level, on the inactive side of "
                                       "threshold; default = threshold (no hysteresis)")
         direction: Literal["above", "below"] = Field("above",

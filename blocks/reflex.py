@@ -20,9 +20,9 @@ class UpsideDownReflex(Block):
     """
 
     class Params(BaseModel):
-        threshold: float = Field(0.5, description="UD above this means upside-down")
+        threshold: float = Field(0.5, description="UD above this means upside-down (0.5: UD is 0/1) [D]")
         posture: list[float] = Field([0.0, 1.0, -1.0], description="held commands: [TC, CTr, FTi] for "
-                                     "every leg, or 18 values")
+                                     "every leg, or 18 values; default legs folded in [D]")
 
         @field_validator("posture")
         @classmethod

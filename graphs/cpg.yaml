@@ -14,15 +14,9 @@ outputs:
 blocks:
   cpg:
     type: ChaosCPG
-    params:
-      theta1: -3.4               # [P]
-      theta2: 3.8                # [P]
-      w11: -22.0                 # [P]
-      w12: 5.9                   # [P]
-      w21: -6.6                  # [P]
-      w22: 0.0                   # [P]
-      lam: 0.05                  # [P] adaptation rate λ of μ
-      x0: [0.0, 0.0]             # [G] initial state
-      x_reset: [0.0, 0.0]        # [G] state set on every change of p: each gait the same every time
-      lock_tol: 0.001            # [D] 'locked' when ‖Δ‖ < 0.001 at a control tick
+    # every parameter is ChaosCPG's default (blocks/cpg.py): theta1 = −3.4, theta2 = 3.8,
+    # w11 = −22.0, w12 = 5.9, w21 = −6.6, w22 = 0.0 [P]; lam = 0.05, the adaptation rate λ of μ
+    # [P]; x0 = (0, 0), the initial state [G]; x_reset = (0, 0), the state set on every change of
+    # p, so each gait comes out the same every time [G]; 'locked' when ‖Δ‖ < lock_tol = 0.001 at
+    # a control tick [D]
     inputs: {p: inputs.p}

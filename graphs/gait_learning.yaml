@@ -27,19 +27,19 @@ blocks:
     inputs: {x: inputs.pitch}
   s_GR:                          # the gyro sensor s_g: a body shaking more than walking does
     type: SensorScale            # (rough ground); on a smooth slope it stays near 0
-    params: {in_range: [0.1, 1.1], out_range: [0.0, 1.0]}   # [D] 0.1 .. 1.1 rad/s: walking on
-    inputs: {x: inputs.gyro}                                  # level floor or a slope reads 0.03-0.2
+    params: {in_range: [0.1, 1.1]}   # [D] 0.1 .. 1.1 rad/s: walking on level floor or a slope
+    inputs: {x: inputs.gyro}         # reads 0.03-0.2; onto [0, 1]: SensorScale's default out_range
   current:                       # the current sensor: A -> fraction of full scale
     type: SensorScale
-    params: {in_range: [0.0, 20.0], out_range: [0.0, 1.0]}  # [D] 20 A full scale
+    params: {in_range: [0.0, 20.0]}  # [D] 20 A full scale; onto [0, 1]: SensorScale's default
     inputs: {x: inputs.I}
   error:
     type: CurrentError
     params:
       I_d: 0.1765                # the tripod on level floor: 3.53 A, measured (`cpgflow experiment
                                  # learning` measures it again and sets it)
-      window: 540                # [P] 20 s = 540 ticks of 0.037 s
-      theta: 0.01                # [P] dead zone Θ of the error (0.2 A)
+      # window = 540 ticks, 20 s of 0.037 s [P], and theta = 0.01, the dead zone Θ of the error
+      # (0.2 A) [P]: CurrentError's defaults (blocks/learning.py)
     inputs: {I: current.y}
   learner:
     type: LearningNeuron
@@ -48,13 +48,14 @@ blocks:
       alpha: 0.005               # [D] learning rate per tick, α ≪ 1: an error of 0.02 (0.4 A)
                                  # moves v by 0.1 in 37 s on the slope
       # [D] the fixed, arbitrary map v -> p [P]: below 0.2 p = 4, then 5, 6, 8, and 9 from
-      # v = 0.9 on. Learning stops in whichever band its zero-error gait has; the last but one
-      # band is wider than the others so that a weight stored just inside it keeps its gait on
-      # the next visit, whose first 20 s on the slope add the cost of climbing onto it (v + 0.1)
+      # v = 0.9 on (periods = [4, 5, 6, 8, 9]: LearningNeuron's default, blocks/learning.py; the
+      # thresholds are this graph's own). Learning stops in whichever band its zero-error gait
+      # has; the last but one band is wider than the others (the default's last threshold is 0.8)
+      # so that a weight stored just inside it keeps its gait on the next visit, whose first 20 s
+      # on the slope add the cost of climbing onto it (v + 0.1)
       thresholds: [0.2, 0.4, 0.6, 0.9]
-      periods: [4, 5, 6, 8, 9]
       w0: [0.0, 0.0]             # [D] untrained weights (weights_file: a stored map instead)
-      learn: true
+      # learn = true: LearningNeuron's default
       # [D] the error is a 20 s mean, so for its first 20 s on the slope it still holds what the
       # climb onto the soil cost (every gait pays 4.3-5.4 A there). With the paper's rule that is
       # credited to the slope sensor on every visit: the stored weight crept 0.11-0.18 per visit

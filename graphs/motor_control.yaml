@@ -31,13 +31,13 @@ blocks:
     inputs: {n10: psn.n10, n11: psn.n11, vrn_L: vrn_L.out, vrn_R: vrn_R.out}
   delay:
     type: DelayLine
-    params:
-      tau: 18                    # [G] ticks between neighbouring legs of a side
-      tau_L: 90                  # [G] extra ticks of the left side
-      initial: 0.0               # [D] what the delayed legs read before the first command
+    # DelayLine's defaults (blocks/motor.py): tau = 18 ticks between neighbouring legs of a side
+    # [G]; tau_L = 90 extra ticks of the left side [G]; initial = 0.0, what the delayed legs read
+    # before the first command [D]
     inputs: {TC_L: motor.TC_L, TC_R: motor.TC_R, CTr: motor.CTr,
              FTi_middle: motor.FTi_middle, FTi_outer: motor.FTi_outer}
   gate:
     type: SwingGate
-    params: {stance: -1.0}       # [G] CTr command while the signal falls: leg down
+    # stance = −1.0 [G], the CTr command while the signal falls (leg down): SwingGate's default
+    # (blocks/motor.py)
     inputs: {m: delay.m}

@@ -14,10 +14,10 @@ outputs:
 
 blocks:
   hyst:
-    type: PostHysteresis
-    params: {p_chaos: 4}         # [D] 4: while chaotic (p = 0), sample as if p were 4
+    type: PostHysteresis         # p_chaos = 4 [D]: while chaotic (p = 0), sample as if p were 4:
+                                 # PostHysteresis's default (blocks/postprocessing.py)
     inputs: {x1: inputs.x1, x2: inputs.x2, p: inputs.p}
   integ:
-    type: PostIntegrator
-    params: {p_chaos: 4}         # [D] 4: slopes of p = 4 while chaotic
+    type: PostIntegrator         # p_chaos = 4 [D]: slopes of p = 4 while chaotic: PostIntegrator's
+                                 # default (blocks/postprocessing.py)
     inputs: {a1: hyst.a1, a2: hyst.a2, p: inputs.p}

@@ -46,18 +46,20 @@ outputs:
 
 blocks:
   # ---- foot contact [G]: s = 2x − 1, y(t+1) = tanh(5·s + 2·y(t)); y > 0 = on the ground
-  fc1_s: {type: SensorScale, params: {in_range: [0, 1], out_range: [-1, 1]}, inputs: {x: inputs.FC1}}
-  fc2_s: {type: SensorScale, params: {in_range: [0, 1], out_range: [-1, 1]}, inputs: {x: inputs.FC2}}
-  fc3_s: {type: SensorScale, params: {in_range: [0, 1], out_range: [-1, 1]}, inputs: {x: inputs.FC3}}
-  fc4_s: {type: SensorScale, params: {in_range: [0, 1], out_range: [-1, 1]}, inputs: {x: inputs.FC4}}
-  fc5_s: {type: SensorScale, params: {in_range: [0, 1], out_range: [-1, 1]}, inputs: {x: inputs.FC5}}
-  fc6_s: {type: SensorScale, params: {in_range: [0, 1], out_range: [-1, 1]}, inputs: {x: inputs.FC6}}
-  fc1: {type: HysteresisNeuron, params: {w_in: 5.0, w_self: 2.0}, inputs: {s: fc1_s.y}}
-  fc2: {type: HysteresisNeuron, params: {w_in: 5.0, w_self: 2.0}, inputs: {s: fc2_s.y}}
-  fc3: {type: HysteresisNeuron, params: {w_in: 5.0, w_self: 2.0}, inputs: {s: fc3_s.y}}
-  fc4: {type: HysteresisNeuron, params: {w_in: 5.0, w_self: 2.0}, inputs: {s: fc4_s.y}}
-  fc5: {type: HysteresisNeuron, params: {w_in: 5.0, w_self: 2.0}, inputs: {s: fc5_s.y}}
-  fc6: {type: HysteresisNeuron, params: {w_in: 5.0, w_self: 2.0}, inputs: {s: fc6_s.y}}
+  # (in_range = [0, 1], the FC range: SensorScale's default; w_in = 5, w_self = 2, the
+  # foot-contact template [G]: HysteresisNeuron's defaults, both in blocks/preprocessing.py)
+  fc1_s: {type: SensorScale, params: {out_range: [-1, 1]}, inputs: {x: inputs.FC1}}
+  fc2_s: {type: SensorScale, params: {out_range: [-1, 1]}, inputs: {x: inputs.FC2}}
+  fc3_s: {type: SensorScale, params: {out_range: [-1, 1]}, inputs: {x: inputs.FC3}}
+  fc4_s: {type: SensorScale, params: {out_range: [-1, 1]}, inputs: {x: inputs.FC4}}
+  fc5_s: {type: SensorScale, params: {out_range: [-1, 1]}, inputs: {x: inputs.FC5}}
+  fc6_s: {type: SensorScale, params: {out_range: [-1, 1]}, inputs: {x: inputs.FC6}}
+  fc1: {type: HysteresisNeuron, inputs: {s: fc1_s.y}}
+  fc2: {type: HysteresisNeuron, inputs: {s: fc2_s.y}}
+  fc3: {type: HysteresisNeuron, inputs: {s: fc3_s.y}}
+  fc4: {type: HysteresisNeuron, inputs: {s: fc4_s.y}}
+  fc5: {type: HysteresisNeuron, inputs: {s: fc5_s.y}}
+  fc6: {type: HysteresisNeuron, inputs: {s: fc6_s.y}}
 
   # feet off the ground: Σ (1 − y_k)/2 = 3 − ½·Σ y_k, from 0 (all down) to 6 (all off)
   three: {type: Constant, params: {value: 3.0}}
@@ -128,8 +130,8 @@ blocks:
 
   # ---- slopes and level floor from the inclinometer
   pitch:                         # the learning neuron's slope sensor (an output)
-    type: LowPassNeuron
-    params: {w_self: 0.9}        # [D] 0.9: 10 ticks = 0.37 s, smooths the pitching of a stride
+    type: LowPassNeuron          # w_self = 0.9 [D]: 10 ticks = 0.37 s, smooths the pitching of a
+                                 # stride: LowPassNeuron's default (blocks/preprocessing.py)
     inputs: {x: inputs.IM}
   incline:                       # the slope detectors': slower
     type: LowPassNeuron
@@ -197,13 +199,14 @@ blocks:
 
   # ---- attack of a predator: the auditory-wind detector, or something close behind
   aw:
-    type: ThresholdDetector
-    params: {threshold: 0.5}                  # [D] 0.5: AW is 0/1
+    type: ThresholdDetector      # threshold = 0.5 [D], as AW is 0/1: ThresholdDetector's default
+                                 # (blocks/preprocessing.py)
     inputs: {x: inputs.AW}
   behind:
     type: ThresholdDetector
-    params: {threshold: 0.5, release: 0.4}    # [D] IR7 proximity 0.5 (0.25 m behind the rear
-                                              # sensor), released at 0.4 (0.3 m)
+    params: {release: 0.4}       # [D] released at IR7 proximity 0.4 (0.3 m behind the rear sensor);
+                                 # on at threshold = 0.5 (0.25 m) [D]: ThresholdDetector's default
+                                 # (blocks/preprocessing.py)
     inputs: {x: inputs.IR7}
   threat:
     type: Sum
@@ -221,8 +224,8 @@ blocks:
 
   # ---- turned upside-down
   upside_down:
-    type: ThresholdDetector
-    params: {threshold: 0.5}     # [D] 0.5: UD is 0/1
+    type: ThresholdDetector      # threshold = 0.5 [D], as UD is 0/1: ThresholdDetector's default
+                                 # (blocks/preprocessing.py)
     inputs: {x: inputs.UD}
 
 # the detector flags, for recordings (the scenarios read the behaviour from them)

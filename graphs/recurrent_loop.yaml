@@ -7,8 +7,7 @@ blocks:
     type: Constant
     params: {value: 0.5}
   sum:
-    type: Sum
-    params: {n: 2}
+    type: Sum                    # two summands (n = 2: Sum's default, blocks/arithmetic.py)
     inputs: {in0: drive.y, in1: gain.y}
   neuron:
     type: TanhNeuron

@@ -13,7 +13,6 @@ outputs:
 blocks:
   reflex:
     type: UpsideDownReflex
-    params:
-      threshold: 0.5             # [D] 0.5: UD detection is 0/1
-      posture: [0.0, 1.0, -1.0]  # [D] per leg TC centred, CTr raised, FTi flexed: legs folded in
+    # UpsideDownReflex's defaults (blocks/reflex.py): threshold = 0.5, as UD detection is 0/1 [D];
+    # posture = [0.0, 1.0, −1.0], per leg TC centred, CTr raised, FTi flexed: legs folded in [D]
     inputs: {m: inputs.m, UD: inputs.UD}

@@ -186,16 +186,7 @@ def restated(path: Path) -> list[str]:
 
 #: graph files of other rooms that still restate their blocks' defaults (their owners have the
 #: list): strict, so a file cleaned of them fails here until its entry is deleted
-NOT_YET_CLEAN = {
-    "cpg.yaml",
-    "gait_learning.yaml",
-    "gait_learning_escape.yaml",
-    "motor_control.yaml",
-    "postprocessing.yaml",
-    "preprocessing.yaml",
-    "recurrent_loop.yaml",
-    "reflex.yaml",
-}
+NOT_YET_CLEAN: set[str] = set()
 NOT_YET = pytest.mark.xfail(
     strict=True, reason="restates block defaults; delete it from NOT_YET_CLEAN once clean"
 )
