@@ -18,7 +18,6 @@ Importing this module does not import pybullet: a world is opened only when a si
 from __future__ import annotations
 
 import copy
-import weakref
 from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
@@ -146,9 +145,7 @@ class AMOSWD06(Block):
             for r in robots:
                 r.close()
             raise
-        res = Robots(robots)
-        self._opened = weakref.ref(res)
-        return res
+        return Robots(robots)
 
     def initial_state(self, resource: Robots | None = None) -> dict[str, np.ndarray]:
         """The robots' first readings (after loading, before any tick)."""
@@ -173,10 +170,3 @@ class AMOSWD06(Block):
             np.array([robot.pose() for robot in resource]),
             np.array([robot.feet() for robot in resource]),
         )
-
-    # ----- transitional: remove once experiments/scenarios uses sim.resource("robot") -----------
-    @property
-    def _robots(self) -> Robots | tuple:
-        """The robots this block copy opened last (deprecated: ``sim.resource("robot")``)."""
-        ref = getattr(self, "_opened", None)
-        return (ref() if ref is not None else None) or ()

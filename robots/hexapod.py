@@ -28,47 +28,9 @@ from cpgflow.runtime.errors import RunError
 from . import worlds as _worlds
 from .channels import SensorParams
 from .env import Env, EnvState
-from .model import (
-    JOINT_NAMES,
-    JOINT_WINDOWS,
-    LEG_JOINTS,
-    LEGS,
-    N_JOINTS,
-    POSITION,
-    HexapodParams,
-    Leg,
-    Physics,
-    Segment,
-    Servo,
-    map_commands,
-    window_arrays,
-)
-from .sensors import RAY_MASK, ROBOT_GROUP, Sensors
+from .model import JOINT_NAMES, LEGS, N_JOINTS, HexapodParams
+from .sensors import ROBOT_GROUP, Sensors
 from .urdf import urdf
-
-# The model's names moved to robots/model.py and robots/urdf.py; they stay importable from here
-# until every caller imports them from their new homes.
-__all__ = [
-    "Hexapod",
-    "HexapodState",
-    "Observer",
-    "JOINT_NAMES",
-    "JOINT_WINDOWS",
-    "LEG_JOINTS",
-    "LEGS",
-    "N_JOINTS",
-    "POSITION",
-    "HexapodParams",
-    "Leg",
-    "Physics",
-    "Segment",
-    "Servo",
-    "map_commands",
-    "window_arrays",
-    "urdf",
-    "RAY_MASK",
-    "ROBOT_GROUP",
-]
 
 #: m: a robot is put down this far above its standing height (loading, :meth:`Hexapod.place`),
 #: so that no foot starts inside the ground

@@ -14,33 +14,7 @@ import math
 import numpy as np
 import pybullet
 
-from .channels import (
-    CHANNEL_NAMES,
-    CHANNELS,
-    IR_MOUNTS,
-    IR_NAMES,
-    LDR_MOUNTS,
-    Channel,
-    Mount,
-    SensorParams,
-    as_vector,
-)
-
-# the channel declarations moved to robots/channels.py; still importable from here until every
-# caller imports them from there
-__all__ = [
-    "Sensors",
-    "ROBOT_GROUP",
-    "RAY_MASK",
-    "CHANNELS",
-    "CHANNEL_NAMES",
-    "Channel",
-    "Mount",
-    "IR_MOUNTS",
-    "LDR_MOUNTS",
-    "SensorParams",
-    "as_vector",
-]
+from .channels import IR_NAMES, SensorParams
 
 #: collision group of the robot's links: rays are cast with a mask that excludes it, so the IR and
 #: LDR sensors never see the robot's own legs
