@@ -387,10 +387,13 @@ class Hexapod:
     def heading(self) -> float:
         """Where the body faces in the ground plane, rad (its long axis; the same on its back)."""
         _, orn = pybullet.getBasePositionAndOrientation(self.robot, physicsClientId=self.cid)
+        yaw = pybullet.getEulerFromQuaternion(orn)[2]   # the yaw recordings use (pose())
         m = pybullet.getMatrixFromQuaternion(orn)
         if math.hypot(m[0], m[3]) < 1e-6:  # standing on its nose or tail
-            return pybullet.getEulerFromQuaternion(orn)[2]
-        return math.atan2(m[3], m[0])
+            return yaw
+        axis = math.atan2(m[3], m[0])
+        # the Euler decomposition may flip the yaw by π (on its back); the long axis cannot
+        return yaw if abs(math.remainder(yaw - axis, 2 * math.pi)) < 1e-6 else axis
 
     def pose(self) -> np.ndarray:
         """x, y, z (m) of the base in the world and its heading (yaw, rad): for recordings."""
