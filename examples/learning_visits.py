@@ -17,7 +17,7 @@ from pathlib import Path
 
 from cpgflow.blocks.learning import save_weights
 from cpgflow.experiments import learning as L
-from cpgflow.experiments.closed_loop import PERIOD
+from cpgflow.experiments.closed_loop.paths import DEFAULT_CURRENT, LEARNER_BLOCK, PERIOD, WEIGHTS, WEIGHTS_FILE
 from cpgflow.runtime import parse_set
 
 
@@ -25,7 +25,7 @@ def visits(n: int, folder: Path, seed: int = 0, extra_sets: tuple = ()) -> list[
     """``n`` visits: the first learns from ω = 0, each later one loads the previous weights."""
     folder.mkdir(parents=True, exist_ok=True)
     I_d = L.default_current(seed=seed)
-    sets = (("controller.gait.error.I_d", I_d / L.current_scale()), *extra_sets)
+    sets = ((DEFAULT_CURRENT, I_d / L.current_scale()), *extra_sets)
     weights = folder / "weights_slope.yaml"
     rows = []
     for visit in range(1, n + 1):
@@ -33,10 +33,10 @@ def visits(n: int, folder: Path, seed: int = 0, extra_sets: tuple = ()) -> list[
             rec, t_c, sim = L.run_experiment(L.SLOPE, L.SLOPE.max_seconds, True, sets, seed)
         else:
             rec, t_c, sim = L.run_experiment(L.SLOPE, L.SLOPE.reload_seconds, False,
-                                             [*sets, (f"{L.LEARNER}.weights_file", str(weights))], seed + visit - 1)
-        w0 = rec[L.W][0, 0]
-        save_weights(weights, sim, L.LEARNER)
-        w = sim.state[L.LEARNER]["w"][0]
+                                             [*sets, (WEIGHTS_FILE, str(weights))], seed + visit - 1)
+        w0 = rec[WEIGHTS][0, 0]
+        save_weights(weights, sim, LEARNER_BLOCK)
+        w = L.learned_weights(sim)
         on = rec[L.SLOPE.sensor][:, 0] > 0.5
         rows.append({"visit": visit, "w_start": float(w0[0]), "w_end": float(w[0]), "w_gyro": float(w[1]),
                      "periods_on_slope": sorted({int(p) for p in rec[PERIOD][L.steady(on), 0]})})

@@ -3,8 +3,8 @@
 :func:`closed_loop_graph` loads ``graphs/amos_wd06_closed_loop.yaml`` (or a variant), resolves
 every path the experiments read and set in it (:mod:`.paths`) and sets its world, forced period,
 noise seed and ``--set`` overrides; :func:`simulate` runs it for a number of simulated seconds
-and releases the robot. The graph's ``dt`` is the robot's control step (after a build:
-``sim.dt``).
+and releases the robot. The graph's ``dt`` is derived from the robot block's control step
+(``graph.validate().dt``, after a build ``sim.dt``), whatever ``--set`` does to its rates.
 """
 from __future__ import annotations
 
@@ -37,11 +37,6 @@ def closed_loop_graph(world: str | None = None, period: int | None = None, seed:
         g.set_param(P.GUI, True)
     for target, value in sets:
         g.set_param(target, value)
-    robot = robot_block(g)
-    if robot.tick_seconds() is None:
-        # until the robot block declares its control step (Block.tick_seconds) the graph's dt
-        # follows it here, whatever --set did to the rates
-        g.dt = robot.control_dt
     return g
 
 

@@ -9,7 +9,7 @@ list with :func:`cpgflow.runtime.check_paths` as it loads the file. A renamed bl
 naming the path, the file and line where it breaks and the closest name, before any physics runs.
 
 Leg and sensor names come from their one source: ``cpgflow.blocks.motor.LEGS`` and the robot's
-channel names (``cpgflow.robots.sensors.CHANNEL_NAMES``).
+channel names (``cpgflow.robots.channels.CHANNEL_NAMES``).
 """
 from __future__ import annotations
 
@@ -17,7 +17,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 
 from cpgflow.blocks.motor import LEGS
-from cpgflow.robots.sensors import CHANNEL_NAMES
+from cpgflow.robots.channels import CHANNEL_NAMES
 from cpgflow.runtime import GraphError, check_paths
 from cpgflow.runtime.errors import CpgflowError, ErrorList
 

@@ -11,6 +11,7 @@ import pytest
 
 from cpgflow.blocks.learning import load_weights, save_weights
 from cpgflow.experiments import learning as L
+from cpgflow.experiments.closed_loop.paths import DEFAULT_CURRENT, ERROR, PERIOD, W0, WEIGHTS
 from cpgflow.runtime import Graph
 from cpgflow.runtime.fileformat import InputSpec
 
@@ -39,6 +40,7 @@ def currents():
     return I_d, I, min(I, key=lambda p: abs(I[p] - I_d))     # ..., the gait closest to I_d
 
 
+@pytest.mark.slow
 def test_the_slope_is_energy_hungry_and_one_gait_climbs_it_at_the_default_current(currents):
     """What makes learning stop at one gait: every gait before it in the map v -> p costs more
     than I_d + Θ on the slope, and it costs less than I_d + Θ."""
@@ -56,27 +58,28 @@ def slope(tmp_path_factory, currents):
     """Experiment 1 from ω_IM = 0.45 (p = 6), then experiment 2 from the saved weights."""
     I_d, _, _ = currents
     task = dataclasses.replace(L.SLOPE, max_seconds=260.0, settle=20.0, after=0.0, reload_seconds=65.0)
-    sets = (("controller.gait.error.I_d", I_d / L.current_scale()),
-            (f"{L.LEARNER}.w0", [0.45, 0.0]))
+    sets = ((DEFAULT_CURRENT, I_d / L.current_scale()), (W0, [0.45, 0.0]))
     res = L.learn_and_reload((task, tmp_path_factory.mktemp("slope"), sets, 0))
     return task, res
 
 
+@pytest.mark.slow
 def test_on_the_slope_only_the_slope_weight_grows_until_the_error_is_zero(slope, currents):
     task, res = slope
     _, _, best = currents                                # the gait closest to I_d, measured
-    rec, w = res["rec1"], res["rec1"][L.W][:, 0]
+    rec, w = res["rec1"], res["rec1"][WEIGHTS][:, 0]
     assert res["t_converged"] is not None, "learning did not converge"
     assert w[-1, 0] > 0.6 > 0.45 and np.all(np.diff(w[:, 0]) >= -1e-3)   # the slope weight grew ...
     assert abs(w[-1, 1]) < 0.02 * w[-1, 0]                               # ... the gyro's did not
     on = rec[task.sensor][:, 0] > 0.5
-    p = rec[L.PERIOD][:, 0]
+    p = rec[PERIOD][:, 0]
     assert set(p[on]) >= {6, best}                       # stepping through the map ...
     done = rec.time >= res["t_converged"]
     assert np.all(p[done & on] == best)                 # ... to the gait closest to I_d
-    assert np.all(rec[L.E][done & on, 0] == 0.0)
+    assert np.all(rec[ERROR][done & on, 0] == 0.0)
 
 
+@pytest.mark.slow
 def test_the_stored_slope_weights_select_the_learned_gait_at_once(slope, currents):
     task, res = slope
     _, _, best = currents
@@ -93,12 +96,13 @@ def test_the_stored_slope_weights_select_the_learned_gait_at_once(slope, current
     assert thresholds[band - 1] <= res["w2"][0] < thresholds[band], o
 
 
+@pytest.mark.slow
 def test_escape_learning_steps_to_the_tripod_and_the_reload_escapes_at_once(tmp_path):
     task = dataclasses.replace(L.ESCAPE, max_seconds=240.0, after=0.0, reload_seconds=40.0)
     res = L.learn_and_reload((task, tmp_path, (), 0))
     o = L.outcome(task, res["rec1"], res["rec2"], res["t_converged"], res["w1"], res["w2"])
     assert o["learned_period"] == 4 and o["converged_s"] is not None, o   # the only gait faster than it
-    p = res["rec1"][L.PERIOD][:, 0]
+    p = res["rec1"][PERIOD][:, 0]
     assert [int(q) for q in dict.fromkeys(p)][:5] == [9, 8, 6, 5, 4]     # slow wave first, then faster
     assert abs(o["w_gyro"]) < 0.01
     assert o["reload_selects_at_once"] and o["reload_weight_change"] < 0.01, o

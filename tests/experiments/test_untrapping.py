@@ -1,12 +1,14 @@
 """Self-untrapping (paper Fig. 3D, E) in the trap world: a leg caught in a pit is freed by chaos,
 not by a periodic gait. Three seeds, 45 simulated seconds each (the full experiment: twenty, 90 s)."""
 import csv
+import math
 
 import numpy as np
 import pytest
 
-from cpgflow.experiments.closed_loop import FC, closed_loop_graph, close_robot, ticks_for
-from cpgflow.experiments.untrapping import FEET, LEG, Trap
+from cpgflow.experiments.closed_loop.graph import closed_loop_graph, simulate
+from cpgflow.experiments.closed_loop.paths import FC, FEET
+from cpgflow.experiments.untrapping import CHAOS, LEG, Trap, mcnemar_p, table
 from cpgflow.robots.worlds import load_world
 from cpgflow.runtime.cli import main
 
@@ -23,18 +25,15 @@ def run(tmp_path_factory):
     return out, rows
 
 
+@pytest.mark.slow
 def test_the_trap_catches_the_right_front_foot_without_ground_contact():
-    g = closed_loop_graph(world="trap", period=5)
-    sim = g.build(probes=[FEET])
-    try:
-        rec = sim.run(ticks_for(g.dt, 2.0))
-    finally:
-        close_robot(sim)
+    rec = simulate(closed_loop_graph(world="trap", period=5), 2.0, probes=[FEET])
     trap, foot = Trap.of(load_world("trap")), rec[FEET][:, 0, LEG]
     assert np.all(np.abs(foot[:, 0] - trap.x) < trap.half_x) and np.all(np.abs(foot[:, 1] - trap.y) < trap.half_y)
     assert np.median(rec[FC[LEG]][:, 0]) < 1.0          # it hangs in the pit: no ground contact
 
 
+@pytest.mark.slow
 def test_chaos_escapes_from_the_trap_and_a_periodic_gait_does_not(run):
     _, rows = run
     chaos = [r for r in rows if r["condition"] == "chaos"]
@@ -48,6 +47,7 @@ def test_chaos_escapes_from_the_trap_and_a_periodic_gait_does_not(run):
     assert max(float(r["max_distance_m"]) for r in periodic) < 0.35   # circling the pit on the caught leg
 
 
+@pytest.mark.slow
 def test_the_experiment_writes_the_table_the_plot_and_a_summary_section(run):
     out, _ = run
     table = (out / "untrapping.md").read_text()
@@ -59,10 +59,8 @@ def test_the_experiment_writes_the_table_the_plot_and_a_summary_section(run):
 
 
 def test_the_paired_comparison_counts_discordant_seeds_and_its_exact_p():
-    from cpgflow.experiments.untrapping import CHAOS, mcnemar_p, table
-
     assert mcnemar_p(6, 0) == pytest.approx(1 / 64) and mcnemar_p(0, 0) == 1.0
-    assert mcnemar_p(8, 2) == pytest.approx(sum(__import__("math").comb(10, k) for k in (8, 9, 10)) / 1024)
+    assert mcnemar_p(8, 2) == pytest.approx(sum(math.comb(10, k) for k in (8, 9, 10)) / 1024)
     rows = [{"condition": c, "seed": s, "escaped": e, "t_escape_s": 1.0 if e else None, "t_leg_freed_s": None,
              "chaos_s": 0.0} for c, s, e in [(CHAOS, 1, True), (CHAOS, 2, True), (CHAOS, 3, False),
                                               ("5", 1, False), ("5", 2, True), ("5", 3, True)]]
