@@ -8,6 +8,7 @@ and extrapolates to the whole grid. Both are medians over repeats; no probes are
 
     python benchmarks/bench_fig2c.py [--ticks 2500] [--sample 40] [--repeats 3]
 """
+
 from __future__ import annotations
 
 import argparse
@@ -35,8 +36,9 @@ def time_batched(lam, p, x0, ticks: int) -> tuple[float, float]:
 def time_loop(lam, p, x0, ticks: int, sample: np.ndarray) -> tuple[float, float]:
     def loop():
         for i in sample:
-            sim = cpg_graph(lam=[lam[i]], x0=x0[i:i + 1]).build(batch=1, mode="single")
+            sim = cpg_graph(lam=[lam[i]], x0=x0[i : i + 1]).build(batch=1, mode="single")
             sim.run(ticks, inputs={"p": int(p[i])})
+
     return timed(loop)
 
 
@@ -53,16 +55,18 @@ def main(argv: list[str] | None = None) -> int:
     sample = np.random.default_rng(args.seed).choice(n, size=args.sample, replace=False)
     batched = [time_batched(lam, p, x0, args.ticks) for _ in range(args.repeats)]
     scale = n / args.sample
-    loop = [tuple(t * scale for t in time_loop(lam, p, x0, args.ticks, sample))
-            for _ in range(args.repeats)]
-    print(f"fig2c grid: {n} instances x {args.ticks} ticks, medians of {args.repeats} runs "
-          f"(wall / CPU seconds)")
+    loop = [tuple(t * scale for t in time_loop(lam, p, x0, args.ticks, sample)) for _ in range(args.repeats)]
+    print(
+        f"fig2c grid: {n} instances x {args.ticks} ticks, medians of {args.repeats} runs (wall / CPU seconds)"
+    )
     for what, i in (("wall", 0), ("CPU", 1)):
         t_b = statistics.median(r[i] for r in batched)
         t_l = statistics.median(r[i] for r in loop)
-        print(f"  {what:4s}  batched, one simulator: {t_b:7.2f} s   per-instance loop "
-              f"(extrapolated from {args.sample}): {t_l:7.1f} s = {1e3 * t_l / n:.1f} ms each   "
-              f"speed-up {t_l / t_b:.0f}x")
+        print(
+            f"  {what:4s}  batched, one simulator: {t_b:7.2f} s   per-instance loop "
+            f"(extrapolated from {args.sample}): {t_l:7.1f} s = {1e3 * t_l / n:.1f} ms each   "
+            f"speed-up {t_l / t_b:.0f}x"
+        )
     return 0
 
 

@@ -6,6 +6,7 @@ connection stays) and the same simulator runs on. Both outputs are plotted into 
 
     python examples/swap_cpg.py --out swap_cpg.png
 """
+
 from __future__ import annotations
 
 import argparse
@@ -25,8 +26,7 @@ def build_graph() -> Graph:
     g = Graph("swap_cpg", doc="target period -> CPG -> mean output")
     g.inputs["p"] = InputSpec(dtype="int64", doc="target period of the chaotic CPG")
     g.add("cpg", "ChaosCPG", inputs={"p": "inputs.p"})
-    g.add("mean", "Sum", params={"n": 2, "weights": [0.5, 0.5]},
-          inputs={"in0": "cpg.x1", "in1": "cpg.x2"})
+    g.add("mean", "Sum", params={"n": 2, "weights": [0.5, 0.5]}, inputs={"in0": "cpg.x1", "in1": "cpg.x2"})
     g.probe("cpg.x1", "cpg.x2", "mean.y")
     return g
 
@@ -46,8 +46,10 @@ def main(argv: list[str] | None = None) -> int:
     so2 = sim.run(args.ticks, inputs={"p": args.period})
 
     fig, axes = plt.subplots(2, 1, figsize=(8, 5), sharex=False)
-    for ax, rec, title in ((axes[0], chaos, f"ChaosCPG, p = {args.period}"),
-                           (axes[1], so2, f"SO2Oscillator, φ = {args.phi:.3f} rad/tick")):
+    for ax, rec, title in (
+        (axes[0], chaos, f"ChaosCPG, p = {args.period}"),
+        (axes[1], so2, f"SO2Oscillator, φ = {args.phi:.3f} rad/tick"),
+    ):
         ax.plot(rec.t, rec["cpg.x1"][:, 0], "-o", ms=2, lw=1, color="red", label="$x_1$")
         ax.plot(rec.t, rec["cpg.x2"][:, 0], "-o", ms=2, lw=1, color="green", label="$x_2$")
         ax.plot(rec.t, rec["mean.y"][:, 0], lw=1, color="blue", label="mean")

@@ -15,6 +15,7 @@ image paths relative to that folder).
 
 Importing this package imports no experiment and no pybullet (``commands.py`` relies on it).
 """
+
 from __future__ import annotations
 
 from .parallel import run_parallel

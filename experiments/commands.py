@@ -3,6 +3,7 @@
 ``cpgflow run`` runs without a graph). Importing this module imports no experiment and no
 pybullet: each command imports its code when it runs or adds its options.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -29,7 +30,7 @@ def _experiment(args: argparse.Namespace) -> int:
     exp = args.experiment_obj
     start = time.perf_counter()
     if getattr(args, "out", None):
-        Path(args.out).mkdir(parents=True, exist_ok=True)   # before the work: a bad --out fails at once
+        Path(args.out).mkdir(parents=True, exist_ok=True)  # before the work: a bad --out fails at once
     code = exp.run(args)
     if not args.quiet:
         print(f"{exp.name}: done in {time.perf_counter() - start:.1f} s, results in {args.out}")
@@ -42,16 +43,22 @@ EXPERIMENT = Command("experiment", "reproduce a result of the paper", _args_expe
 # ----- scenario -----------------------------------------------------------------------------------
 def _args_scenario(sp: argparse.ArgumentParser) -> None:
     from . import scenarios
+
     scenarios.add_arguments(sp)
 
 
 def _scenario(args: argparse.Namespace) -> int:
     from . import scenarios
+
     return scenarios.main(args)
 
 
-SCENARIO = Command("scenario", "run a Table 1 scenario in the closed loop and print its verdict as "
-                               "JSON (--list: every scenario)", _args_scenario, _scenario)
+SCENARIO = Command(
+    "scenario",
+    "run a Table 1 scenario in the closed loop and print its verdict as JSON (--list: every scenario)",
+    _args_scenario,
+    _scenario,
+)
 
 
 # ----- the main job ---------------------------------------------------------------------------------
@@ -66,8 +73,10 @@ def _main(args: argparse.Namespace) -> int:
     from cpgflow.runtime import parse_set
 
     from .closed_loop.main_job import main_job
+
     return main_job(args, sets=parse_set(args.set))
 
 
-MAIN = Command("main job", "the closed-loop AMOS-WD06 walking the parcours headless into runs/main/",
-               _args_main, _main)
+MAIN = Command(
+    "main job", "the closed-loop AMOS-WD06 walking the parcours headless into runs/main/", _args_main, _main
+)

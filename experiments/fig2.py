@@ -7,6 +7,7 @@
 Every experiment runs the :class:`~cpgflow.blocks.cpg.ChaosCPG` block through the framework's
 batched execution, one batch instance per run.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -35,8 +36,9 @@ def cpg_graph(**params) -> Graph:
     return g
 
 
-def run_cpg(graph: Graph, p: np.ndarray, ticks: int, record_from: int, probes: list[str],
-            bar: Progress) -> dict[str, np.ndarray]:
+def run_cpg(
+    graph: Graph, p: np.ndarray, ticks: int, record_from: int, probes: list[str], bar: Progress
+) -> dict[str, np.ndarray]:
     """Run ``ticks`` ticks of ``graph`` batched, one instance per column of ``p``.
 
     ``p`` is the target period, shape (B,) (constant) or (ticks, B). Only ticks
@@ -46,7 +48,7 @@ def run_cpg(graph: Graph, p: np.ndarray, ticks: int, record_from: int, probes: l
     batch = p.shape[-1]
 
     def periods(t0: int, n: int) -> np.ndarray:
-        return np.broadcast_to(p, (n, batch)) if p.ndim == 1 else p[t0:t0 + n]
+        return np.broadcast_to(p, (n, batch)) if p.ndim == 1 else p[t0 : t0 + n]
 
     step = max(1, ticks // 100)
     rec_sim = graph.build(batch=batch, mode="batched", probes=probes)
@@ -64,19 +66,20 @@ def run_cpg(graph: Graph, p: np.ndarray, ticks: int, record_from: int, probes: l
         for key in probes:
             if key not in out:
                 out[key] = np.empty((ticks - record_from, batch), rec[key].dtype)
-            out[key][t0 - record_from:t0 - record_from + n] = rec[key]
+            out[key][t0 - record_from : t0 - record_from + n] = rec[key]
         bar.update(t0 + n)
     return out
 
 
 def periodic(x1: np.ndarray, x2: np.ndarray, d: int, window: int, tol: float) -> np.ndarray:
     """Per instance: ‖x(t) − x(t−d)‖₂ < tol at every tick t of the last ``window`` ticks."""
-    dist2 = (x1[-window:] - x1[-window - d:-d]) ** 2 + (x2[-window:] - x2[-window - d:-d]) ** 2
+    dist2 = (x1[-window:] - x1[-window - d : -d]) ** 2 + (x2[-window:] - x2[-window - d : -d]) ** 2
     return np.all(dist2 < tol * tol, axis=0)
 
 
-def correctly_controlled(x1: np.ndarray, x2: np.ndarray, p: np.ndarray, window: int,
-                         tol: float) -> np.ndarray:
+def correctly_controlled(
+    x1: np.ndarray, x2: np.ndarray, p: np.ndarray, window: int, tol: float
+) -> np.ndarray:
     """Spec §1 "correctly controlled to period p", per instance.
 
     Over the last ``window`` ticks the orbit repeats with period p (‖x(t) − x(t−p)‖₂ < ``tol`` at
@@ -117,8 +120,12 @@ def _floats(text: str) -> list[float]:
 
 # ----- Fig. 2A --------------------------------------------------------------------------------
 def _args_2a(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--periods", type=_ints, default=[0, 1, 4, 5, 8, 9],
-                   help="target periods, 0 = uncontrolled (default 0,1,4,5,8,9)")
+    p.add_argument(
+        "--periods",
+        type=_ints,
+        default=[0, 1, 4, 5, 8, 9],
+        help="target periods, 0 = uncontrolled (default 0,1,4,5,8,9)",
+    )
     p.add_argument("--lam", type=float, default=0.05, help="adaptation rate λ (default 0.05)")
     p.add_argument("--t-start", type=int, default=600, help="first tick shown (default 600)")
     p.add_argument("--t-end", type=int, default=630, help="last tick shown (default 630)")
@@ -135,13 +142,17 @@ def fig2a(args: argparse.Namespace) -> int:
     bar.close()
     x1, x2 = rec["cpg.x1"], rec["cpg.x2"]
     t = np.arange(args.t_start, ticks)
-    rows = [(int(tk), int(p), x1[k, i], x2[k, i], (x1[k, i] + x2[k, i]) / 2)
-            for i, p in enumerate(periods) for k, tk in enumerate(t)]
+    rows = [
+        (int(tk), int(p), x1[k, i], x2[k, i], (x1[k, i] + x2[k, i]) / 2)
+        for i, p in enumerate(periods)
+        for k, tk in enumerate(t)
+    ]
     out = Path(args.out)
     write_csv(out / "fig2a.csv", ["t", "period", "x1", "x2", "x_av"], rows)
 
-    fig, axes = pyplot().subplots(len(periods), 1, figsize=(7, 1.5 * len(periods)), sharex=True,
-                                  squeeze=False)
+    fig, axes = pyplot().subplots(
+        len(periods), 1, figsize=(7, 1.5 * len(periods)), sharex=True, squeeze=False
+    )
     for i, (p, ax) in enumerate(zip(periods, axes[:, 0])):
         ax.plot(t, x1[:, i], "-o", color="red", ms=3, lw=1, label="$x_1$")
         ax.plot(t, x2[:, i], "-o", color="green", ms=3, lw=1, label="$x_2$")
@@ -157,15 +168,26 @@ def fig2a(args: argparse.Namespace) -> int:
 
 # ----- Fig. 2B --------------------------------------------------------------------------------
 def _args_2b(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--targets", type=_ints, default=[1, 2, 4, 5, 6, 8, 9, 11, 12, 16, 20, 30],
-                   help="target periods in order (default 1,2,4,5,6,8,9,11,12,16,20,30)")
-    p.add_argument("--chaos-targets", type=int, default=5,
-                   help="for this many first targets control is switched off part of the time "
-                        "(default 5)")
+    p.add_argument(
+        "--targets",
+        type=_ints,
+        default=[1, 2, 4, 5, 6, 8, 9, 11, 12, 16, 20, 30],
+        help="target periods in order (default 1,2,4,5,6,8,9,11,12,16,20,30)",
+    )
+    p.add_argument(
+        "--chaos-targets",
+        type=int,
+        default=5,
+        help="for this many first targets control is switched off part of the time (default 5)",
+    )
     p.add_argument("--ticks-per-target", type=int, default=2500, help="default 2500")
-    p.add_argument("--off-ticks", type=int, default=1000,
-                   help="control off (p = 0, chaos) for the last this many ticks of each of the "
-                        "first targets (default 1000)")
+    p.add_argument(
+        "--off-ticks",
+        type=int,
+        default=1000,
+        help="control off (p = 0, chaos) for the last this many ticks of each of the "
+        "first targets (default 1000)",
+    )
     p.add_argument("--lam", type=float, default=0.05, help="adaptation rate λ (default 0.05)")
 
 
@@ -181,7 +203,7 @@ def fig2b(args: argparse.Namespace) -> int:
     on = [span - args.off_ticks if i < args.chaos_targets else span for i in range(len(targets))]
     p = np.zeros((span * len(targets), 1), np.int64)
     for i, (target, n_on) in enumerate(zip(targets, on)):
-        p[i * span:i * span + n_on] = target
+        p[i * span : i * span + n_on] = target
     ticks = len(p)
     bar = Progress(ticks, "fig2b", enabled=not args.quiet)
     probes = X_PROBES + ["cpg.mu", "cpg.locked", "cpg.control"]
@@ -205,8 +227,9 @@ def fig2b(args: argparse.Namespace) -> int:
     t = np.arange(ticks)
     x_av = (rec["cpg.x1"] + rec["cpg.x2"]) / 2
     controlled = p[:, 0] > 0
-    fig, (ax, ax_on) = pyplot().subplots(2, 1, figsize=(12, 5), sharex=True,
-                                         gridspec_kw={"height_ratios": [4, 1]})
+    fig, (ax, ax_on) = pyplot().subplots(
+        2, 1, figsize=(12, 5), sharex=True, gridspec_kw={"height_ratios": [4, 1]}
+    )
     ax.plot(t, x_av, ",", color="black", alpha=0.5)
     ax.set_ylabel("$x_{av}$")
     ax.set_ylim(0, 1)
@@ -215,11 +238,26 @@ def fig2b(args: argparse.Namespace) -> int:
     ax_mu.set_ylabel("μ", color="tab:red")
     for i, (target, n_on) in enumerate(zip(targets, on)):
         ax.axvline(i * span, color="gray", lw=0.5)
-        ax.text(i * span + n_on / 2, 1.02, str(target), ha="center", va="bottom",
-                transform=ax.get_xaxis_transform(), fontsize=9)
+        ax.text(
+            i * span + n_on / 2,
+            1.02,
+            str(target),
+            ha="center",
+            va="bottom",
+            transform=ax.get_xaxis_transform(),
+            fontsize=9,
+        )
         if n_on < span:
-            ax.text(i * span + n_on + (span - n_on) / 2, 1.02, "c", ha="center", va="bottom",
-                    transform=ax.get_xaxis_transform(), fontsize=9, style="italic")
+            ax.text(
+                i * span + n_on + (span - n_on) / 2,
+                1.02,
+                "c",
+                ha="center",
+                va="bottom",
+                transform=ax.get_xaxis_transform(),
+                fontsize=9,
+                style="italic",
+            )
     ax_on.fill_between(t, controlled, step="post", color="black", lw=0)
     ax_on.set_yticks([0, 1], ["off", "on"])
     ax_on.set_ylabel("control")
@@ -235,17 +273,26 @@ NEG_LOG10_LAMBDAS = [round(1.2 + 0.3 * k, 1) for k in range(18)]  # 1.2, 1.5, ..
 
 
 def _args_2c(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--periods", type=_ints, default=list(range(1, 21)),
-                   help="target periods (default 1-20)")
-    p.add_argument("--lambdas", type=_floats, default=NEG_LOG10_LAMBDAS,
-                   help="values of −log10 λ, comma separated (default 1.2,1.5,…,6.3)")
-    p.add_argument("--initial-conditions", type=int, default=121,
-                   help="random initial states per (λ, p), uniform in [0,1]² (default 121)")
+    p.add_argument("--periods", type=_ints, default=list(range(1, 21)), help="target periods (default 1-20)")
+    p.add_argument(
+        "--lambdas",
+        type=_floats,
+        default=NEG_LOG10_LAMBDAS,
+        help="values of −log10 λ, comma separated (default 1.2,1.5,…,6.3)",
+    )
+    p.add_argument(
+        "--initial-conditions",
+        type=int,
+        default=121,
+        help="random initial states per (λ, p), uniform in [0,1]² (default 121)",
+    )
     p.add_argument("--ticks", type=int, default=2500, help="ticks per run (default 2500)")
-    p.add_argument("--window", type=int, default=500,
-                   help="the check covers the last this many ticks (default 500)")
-    p.add_argument("--tol", type=float, default=1e-3,
-                   help="periodicity tolerance on ‖x(t) − x(t−p)‖₂ (default 1e-3)")
+    p.add_argument(
+        "--window", type=int, default=500, help="the check covers the last this many ticks (default 500)"
+    )
+    p.add_argument(
+        "--tol", type=float, default=1e-3, help="periodicity tolerance on ‖x(t) − x(t−p)‖₂ (default 1e-3)"
+    )
     p.add_argument("--seed", type=int, default=0, help="seed of the initial conditions (default 0)")
 
 
@@ -266,8 +313,10 @@ def fig2c(args: argparse.Namespace) -> int:
     tick and the orbit's minimal period is exactly p (:func:`correctly_controlled`)."""
     start = time.perf_counter()
     if args.ticks < args.window + max(args.periods):
-        raise SystemExit(f"fig2c: --ticks must be at least --window + the largest period "
-                         f"({args.window + max(args.periods)})")
+        raise SystemExit(
+            f"fig2c: --ticks must be at least --window + the largest period "
+            f"({args.window + max(args.periods)})"
+        )
     lam, p, x0 = fig2c_grid(args.lambdas, args.periods, args.initial_conditions, args.seed)
     bar = Progress(args.ticks, f"fig2c ({len(p)} runs)", enabled=not args.quiet)
     record_from = args.ticks - args.window - max(args.periods)
@@ -276,19 +325,29 @@ def fig2c(args: argparse.Namespace) -> int:
     ok = correctly_controlled(rec["cpg.x1"], rec["cpg.x2"], p, args.window, args.tol)
     fraction = ok.reshape(len(args.lambdas), len(args.periods), args.initial_conditions).mean(axis=2)
     out = Path(args.out)
-    write_csv(out / "fig2c.csv", ["neg_log10_lambda", "period", "fraction"],
-              [(nl, per, fraction[i, j]) for i, nl in enumerate(args.lambdas)
-               for j, per in enumerate(args.periods)])
+    write_csv(
+        out / "fig2c.csv",
+        ["neg_log10_lambda", "period", "fraction"],
+        [
+            (nl, per, fraction[i, j])
+            for i, nl in enumerate(args.lambdas)
+            for j, per in enumerate(args.periods)
+        ],
+    )
 
     fig, ax = pyplot().subplots(figsize=(7, 5))
-    img = ax.imshow(fraction, cmap="Greys", vmin=0, vmax=1, origin="lower", aspect="auto",
-                    interpolation="nearest")
+    img = ax.imshow(
+        fraction, cmap="Greys", vmin=0, vmax=1, origin="lower", aspect="auto", interpolation="nearest"
+    )
     ax.set_xticks(range(len(args.periods)), args.periods)
     ax.set_yticks(range(len(args.lambdas)), [f"{v:g}" for v in args.lambdas])
     ax.set_xlabel("period p")
     ax.set_ylabel("−log$_{10}$ λ")
     fig.colorbar(img, ax=ax, label="fraction correctly controlled")
-    ax.set_title(f"Fig. 2C: {args.initial_conditions} initial conditions, {args.ticks} ticks, "
-                 f"check over the last {args.window}", fontsize=9)
+    ax.set_title(
+        f"Fig. 2C: {args.initial_conditions} initial conditions, {args.ticks} ticks, "
+        f"check over the last {args.window}",
+        fontsize=9,
+    )
     save(fig, out / "fig2c.png")
     return _done("fig2c", start, [out / "fig2c.csv", out / "fig2c.png"])

@@ -1,4 +1,5 @@
 """Figures without a display: matplotlib's Agg backend, and one way to save a figure."""
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -8,8 +9,10 @@ from typing import Any
 def pyplot():
     """``matplotlib.pyplot`` on the Agg backend (headless runs, worker processes)."""
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
     return plt
 
 

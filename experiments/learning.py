@@ -23,24 +23,27 @@ experiment), ``learning.md`` and ``summary.md`` (tables for a results page), the
 ``weights_slope.yaml`` and ``weights_escape.yaml``, and the Fig. 4B plots ``learning_slope.png``
 and ``learning_escape.png``.
 """
+
 from __future__ import annotations
 
 import argparse
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any
 
 import numpy as np
 
 from cpgflow.runtime import Recording, parse_set
+from cpgflow.runtime.commands import add_set
 from cpgflow.runtime.files import write_atomic, write_csv
 
 from .closed_loop import paths as P
 from .closed_loop.gaits import run_gait
 from .closed_loop.graph import closed_loop_graph, param_value, simulate, ticks_for
 from .closed_loop.metrics import GAIT_NAMES
-from .closed_loop.paths import CURRENT, ERROR, LEARNER_BLOCK, MOTOR, PERIOD, V, WEIGHTS
+from .closed_loop.paths import CURRENT, ERROR, LEARNER_BLOCK, MOTOR, PERIOD, WEIGHTS, V
 from .figures import pyplot, save
 from .parallel import run_parallel
 from .registry import experiment
@@ -59,13 +62,13 @@ class Task:
     graph: str
     paths: tuple[P.Paths, ...]
     world: str
-    sensor: str            # the learned sensor s (0/1 here), its weight is w[0]
-    other: str             # the uncorrelated sensor (the gyro), weight w[1]
-    cost: str              # what the error averages: the current (A) or the pain
+    sensor: str  # the learned sensor s (0/1 here), its weight is w[0]
+    other: str  # the uncorrelated sensor (the gyro), weight w[1]
+    cost: str  # what the error averages: the current (A) or the pain
     cost_label: str
-    max_seconds: float     # experiment 1 stops here if it has not converged
-    settle: float          # converged: e = 0 for this long while the sensor is on, one gait
-    after: float           # experiment 1 goes on this long after convergence
+    max_seconds: float  # experiment 1 stops here if it has not converged
+    settle: float  # converged: e = 0 for this long while the sensor is on, one gait
+    after: float  # experiment 1 goes on this long after convergence
     reload_seconds: float  # experiment 2
 
     @property
@@ -73,12 +76,36 @@ class Task:
         return [self.sensor, self.other, self.cost]
 
 
-SLOPE = Task("slope", "energy-hungry slope: the current error", "amos_wd06_learning_closed_loop.yaml",
-             P.LEARNING_SLOPE, "learn_slope", P.SLOPE_SENSOR, P.GYRO_SENSOR, CURRENT,
-             "motor current I_a (A)", max_seconds=600.0, settle=30.0, after=20.0, reload_seconds=70.0)
-ESCAPE = Task("escape", "predator: the pain error", "amos_wd06_learning_escape_closed_loop.yaml",
-              P.LEARNING_ESCAPE, "learn_escape", P.PREDATOR, P.GYRO_SENSOR, P.PAIN,
-              "pain (predator close behind)", max_seconds=360.0, settle=20.0, after=20.0, reload_seconds=45.0)
+SLOPE = Task(
+    "slope",
+    "energy-hungry slope: the current error",
+    "amos_wd06_learning_closed_loop.yaml",
+    P.LEARNING_SLOPE,
+    "learn_slope",
+    P.SLOPE_SENSOR,
+    P.GYRO_SENSOR,
+    CURRENT,
+    "motor current I_a (A)",
+    max_seconds=600.0,
+    settle=30.0,
+    after=20.0,
+    reload_seconds=70.0,
+)
+ESCAPE = Task(
+    "escape",
+    "predator: the pain error",
+    "amos_wd06_learning_escape_closed_loop.yaml",
+    P.LEARNING_ESCAPE,
+    "learn_escape",
+    P.PREDATOR,
+    P.GYRO_SENSOR,
+    P.PAIN,
+    "pain (predator close behind)",
+    max_seconds=360.0,
+    settle=20.0,
+    after=20.0,
+    reload_seconds=45.0,
+)
 TASKS = {t.name: t for t in (SLOPE, ESCAPE)}
 
 
@@ -125,12 +152,15 @@ def slope_current(job: tuple[int, float, int]) -> dict[str, Any]:
     k = np.flatnonzero(on)
     sel = np.zeros(rec.ticks, bool)
     if len(k):
-        sel[k[0] + ticks_for(rec.dt, 5.0):] = True
+        sel[k[0] + ticks_for(rec.dt, 5.0) :] = True
     sel &= (p == period) & on
-    return {"period": period, "gait": GAIT_NAMES.get(period, ""),
-            "mean_current_A": float(rec[CURRENT][sel, 0].mean()) if sel.any() else float("nan"),
-            "seconds_on_slope": float(sel.sum() * rec.dt),
-            "pitch_deg": float(np.degrees(np.median(rec[P.INCLINE][sel, 0, 0]))) if sel.any() else float("nan")}
+    return {
+        "period": period,
+        "gait": GAIT_NAMES.get(period, ""),
+        "mean_current_A": float(rec[CURRENT][sel, 0].mean()) if sel.any() else float("nan"),
+        "seconds_on_slope": float(sel.sum() * rec.dt),
+        "pitch_deg": float(np.degrees(np.median(rec[P.INCLINE][sel, 0, 0]))) if sel.any() else float("nan"),
+    }
 
 
 def average_runs(runs: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
@@ -139,10 +169,20 @@ def average_runs(runs: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
     for period in dict.fromkeys(r["period"] for r in runs):
         rs = [r for r in runs if r["period"] == period and r["seconds_on_slope"] > 0]
         sec = np.array([r["seconds_on_slope"] for r in rs])
-        mean = lambda k: float(np.average([r[k] for r in rs], weights=sec)) if rs else float("nan")
-        rows.append({"period": period, "gait": GAIT_NAMES.get(period, ""), "mean_current_A": mean("mean_current_A"),
-                     "per_run_A": [r["mean_current_A"] for r in rs], "seconds_on_slope": float(sec.sum()),
-                     "pitch_deg": mean("pitch_deg")})
+
+        def mean(key: str, rs=rs, sec=sec) -> float:
+            return float(np.average([r[key] for r in rs], weights=sec)) if rs else float("nan")
+
+        rows.append(
+            {
+                "period": period,
+                "gait": GAIT_NAMES.get(period, ""),
+                "mean_current_A": mean("mean_current_A"),
+                "per_run_A": [r["mean_current_A"] for r in rs],
+                "seconds_on_slope": float(sec.sum()),
+                "pitch_deg": mean("pitch_deg"),
+            }
+        )
     return rows
 
 
@@ -164,8 +204,9 @@ def converged_at(rec: Recording, task: Task) -> float | None:
     return None
 
 
-def run_experiment(task: Task, seconds: float, stop_when_converged: bool, sets: Sequence[tuple[str, Any]],
-                   seed: int = 0) -> tuple[Recording, float | None, Any]:
+def run_experiment(
+    task: Task, seconds: float, stop_when_converged: bool, sets: Sequence[tuple[str, Any]], seed: int = 0
+) -> tuple[Recording, float | None, Any]:
     """Experiment 1 (``stop_when_converged``: up to ``seconds``, ending ``after`` s past
     convergence) or 2 (``seconds`` exactly); returns the recording, the convergence time and the
     simulator (its robot closed, its states kept)."""
@@ -191,11 +232,18 @@ def learn_and_reload(job: tuple[Task, Path, tuple, int]) -> dict[str, Any]:
     task, folder, sets, seed = job
     rec1, t_c, sim1 = run_experiment(task, task.max_seconds, True, sets, seed)
     path = save_weights(folder / f"weights_{task.name}.yaml", sim1, LEARNER_BLOCK)
-    rec2, _, sim2 = run_experiment(task, task.reload_seconds, False, [*sets, (P.WEIGHTS_FILE, str(path))],
-                                   seed + 1)
-    return {"task": task.name, "rec1": rec1, "rec2": rec2, "t_converged": t_c,
-            "w1": learned_weights(sim1), "w2": learned_weights(sim2),
-            "weights_file": path.name}
+    rec2, _, sim2 = run_experiment(
+        task, task.reload_seconds, False, [*sets, (P.WEIGHTS_FILE, str(path))], seed + 1
+    )
+    return {
+        "task": task.name,
+        "rec1": rec1,
+        "rec2": rec2,
+        "t_converged": t_c,
+        "w1": learned_weights(sim1),
+        "w2": learned_weights(sim2),
+        "weights_file": path.name,
+    }
 
 
 def learned_weights(sim) -> np.ndarray:
@@ -221,35 +269,64 @@ def outcome(task: Task, rec1: Recording, rec2: Recording, t_c: float | None, w1,
     at_once = bool(len(k) and np.all(p2[k] == learned))
     first = float(rec2.t[np.argmax(on2)] * rec2.dt) if on2.any() else None
     w_loaded = rec2[WEIGHTS][0, 0]
-    return {"task": task.name, "learned_period": learned, "learned_gait": GAIT_NAMES.get(learned, ""),
-            "converged_s": t_c, "w_sensor": float(w1[0]), "w_gyro": float(w1[1]),
-            "reload_sensor_on_s": first, "reload_selects_at_once": at_once,
-            "reload_periods_while_on": sorted({int(x) for x in p2[k]}),
-            "reload_weight_change": float(np.abs(w2 - w_loaded).max()),
-            "reload_error_max": float(np.abs(rec2[ERROR][on2, 0]).max()) if on2.any() else 0.0}
+    return {
+        "task": task.name,
+        "learned_period": learned,
+        "learned_gait": GAIT_NAMES.get(learned, ""),
+        "converged_s": t_c,
+        "w_sensor": float(w1[0]),
+        "w_gyro": float(w1[1]),
+        "reload_sensor_on_s": first,
+        "reload_selects_at_once": at_once,
+        "reload_periods_while_on": sorted({int(x) for x in p2[k]}),
+        "reload_weight_change": float(np.abs(w2 - w_loaded).max()),
+        "reload_error_max": float(np.abs(rec2[ERROR][on2, 0]).max()) if on2.any() else 0.0,
+    }
 
 
 # ----- the figure (Fig. 4B) ---------------------------------------------------------------------
-def plot_fig4b(task: Task, rec1: Recording, rec2: Recording, t_c: float | None, I_d: float | None,
-               path: Path) -> None:
-    gap = 8.0   # s of grey between the experiments: the robot placed back at the start
+def plot_fig4b(
+    task: Task, rec1: Recording, rec2: Recording, t_c: float | None, I_d: float | None, path: Path
+) -> None:
+    gap = 8.0  # s of grey between the experiments: the robot placed back at the start
     t1, t2 = rec1.time, rec2.time + rec1.time[-1] + gap
     thresholds, periods = learner_map(task)
-    rows = [("m", "TC R1"), ("s", "sensors"), ("w", "weights ω"), ("v", "v"), ("p", "period p"),
-            ("e", "error e"), ("c", task.cost_label)]
-    fig, axes = pyplot().subplots(len(rows), 1, figsize=(12, 10), sharex=True,
-                             gridspec_kw={"height_ratios": [1, 1, 1.3, 1.3, 1.2, 1, 1.3]})
+    rows = [
+        ("m", "TC R1"),
+        ("s", "sensors"),
+        ("w", "weights ω"),
+        ("v", "v"),
+        ("p", "period p"),
+        ("e", "error e"),
+        ("c", task.cost_label),
+    ]
+    fig, axes = pyplot().subplots(
+        len(rows),
+        1,
+        figsize=(12, 10),
+        sharex=True,
+        gridspec_kw={"height_ratios": [1, 1, 1.3, 1.3, 1.2, 1, 1.3]},
+    )
     for t, rec, learning in ((t1, rec1, True), (t2, rec2, False)):
         on = rec[task.sensor][:, 0] > 0.5
-        for ax in axes:   # yellow: no stimulus; red: stimulus while learning; green: after learning
+        for ax in axes:  # yellow: no stimulus; red: stimulus while learning; green: after learning
             after = (t >= (t_c if t_c is not None else np.inf)) if learning else np.ones_like(on)
             for mask, colour in ((~on, "#fff4c2"), (on & ~after, "#f6c9c4"), (on & after, "#cdeccd")):
-                ax.fill_between(t, 0, 1, where=mask, transform=ax.get_xaxis_transform(), color=colour,
-                                lw=0, step="post")
+                ax.fill_between(
+                    t, 0, 1, where=mask, transform=ax.get_xaxis_transform(), color=colour, lw=0, step="post"
+                )
         ax_m, ax_s, ax_w, ax_v, ax_p, ax_e, ax_c = axes
-        ax_m.plot(t, rec[MOTOR][:, 0, 0], color="0.3", lw=0.5)   # column 0: R1's TC joint
-        ax_s.plot(t, rec[task.sensor][:, 0], color="tab:red", lw=0.8, label="s (learned sensor)" if learning else None)
-        ax_s.plot(t, rec[task.other][:, 0], color="tab:blue", lw=0.6, label="s_g (gyro)" if learning else None)
+        ax_m.plot(t, rec[MOTOR][:, 0, 0], color="0.3", lw=0.5)  # column 0: R1's TC joint
+        ax_s.plot(
+            t,
+            rec[task.sensor][:, 0],
+            color="tab:red",
+            lw=0.8,
+            label="s (learned sensor)" if learning else None,
+        )
+        ax_s.plot(
+            t, rec[task.other][:, 0], color="tab:blue", lw=0.6, label="s_g (gyro)" if learning else None
+        )
         ax_w.plot(t, rec[WEIGHTS][:, 0, 0], color="tab:red", lw=1.0, label="ω_s" if learning else None)
         ax_w.plot(t, rec[WEIGHTS][:, 0, 1], color="tab:blue", lw=1.0, label="ω_g" if learning else None)
         ax_v.plot(t, rec[V][:, 0], color="black", lw=0.8)
@@ -273,8 +350,10 @@ def plot_fig4b(task: Task, rec1: Recording, rec2: Recording, t_c: float | None, 
     for ax in (ax_s, ax_w, ax_c):
         ax.legend(fontsize=7, loc="upper left", ncol=3)
     ax_c.set_xlabel("t (s): experiment 1 (learning), grey: placed back, experiment 2 (stored weights)")
-    fig.suptitle(f"Fig. 4B, {task.title}. Yellow: stimulus off; red: stimulus, learning; green: after "
-                 "learning", fontsize=9)
+    fig.suptitle(
+        f"Fig. 4B, {task.title}. Yellow: stimulus off; red: stimulus, learning; green: after learning",
+        fontsize=9,
+    )
     save(fig, path, dpi=110)
 
 
@@ -288,16 +367,24 @@ def _examples(text: str) -> list[str]:
 
 
 def _args(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--examples", type=_examples, default=["slope", "escape"],
-                   help="slope, escape or both (default)")
-    p.add_argument("--measure-seconds", type=float, default=150.0,
-                   help="simulated seconds of each gait's slope-current run (default 150)")
-    p.add_argument("--measure-seeds", type=int, default=2,
-                   help="runs per gait for its slope current, seeds 0..N-1, averaged (default 2)")
+    p.add_argument(
+        "--examples", type=_examples, default=["slope", "escape"], help="slope, escape or both (default)"
+    )
+    p.add_argument(
+        "--measure-seconds",
+        type=float,
+        default=150.0,
+        help="simulated seconds of each gait's slope-current run (default 150)",
+    )
+    p.add_argument(
+        "--measure-seeds",
+        type=int,
+        default=2,
+        help="runs per gait for its slope current, seeds 0..N-1, averaged (default 2)",
+    )
     p.add_argument("--workers", type=int, default=2, help="processes, one pybullet world each (default 2)")
     p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--set", action="append", default=[], metavar="BLOCK.PARAM=VALUE",
-                   help="override a learning closed-loop graph parameter (repeatable)")
+    add_set(p)  # a closed-loop graph parameter, in every run
 
 
 def _call(job: tuple[Any, Any]) -> Any:
@@ -305,8 +392,12 @@ def _call(job: tuple[Any, Any]) -> Any:
     return fn(arg)
 
 
-@experiment("learning", "the learning neuron on an energy-hungry slope and against a predator (Fig. 4)", _args,
-            results=True)
+@experiment(
+    "learning",
+    "the learning neuron on an energy-hungry slope and against a predator (Fig. 4)",
+    _args,
+    results=True,
+)
 def learning(args: argparse.Namespace) -> int:
     start = time.perf_counter()
     out = Path(args.out)
@@ -318,37 +409,74 @@ def learning(args: argparse.Namespace) -> int:
     if "slope" in args.examples:
         I_d = default_current(seed=args.seed)
         jobs_sets["slope"] = (*sets, (P.DEFAULT_CURRENT, I_d / current_scale()))
-    measure = ([(p, args.measure_seconds, s) for p in learner_map(SLOPE)[1] for s in range(args.measure_seeds)]
-               if "slope" in args.examples else [])
-    jobs = ([(learn_and_reload, (TASKS[n], out, jobs_sets[n], args.seed)) for n in args.examples]
-            + [(slope_current, job) for job in measure])     # the long learning runs first
+    measure = (
+        [(p, args.measure_seconds, s) for p in learner_map(SLOPE)[1] for s in range(args.measure_seeds)]
+        if "slope" in args.examples
+        else []
+    )
+    jobs = [(learn_and_reload, (TASKS[n], out, jobs_sets[n], args.seed)) for n in args.examples] + [
+        (slope_current, job) for job in measure
+    ]  # the long learning runs first
     done = run_parallel(_call, jobs, args.workers, "learning (runs)", not args.quiet)
-    results, currents = done[:len(args.examples)], done[len(args.examples):]
+    results, currents = done[: len(args.examples)], done[len(args.examples) :]
     if currents:
         slope_rows = average_runs(currents)
 
     lines, rows = [], []
     if slope_rows:
-        write_csv(out / "currents.csv", ["condition", "period", "gait", "mean_current_A", "excess_A",
-                                         "per_run_A", "seconds_measured", "pitch_deg"],
-                  [["level floor (I_d)", 4, GAIT_NAMES[4], I_d, 0.0, "", 30.0, 0.0]]
-                  + [["slope", r["period"], r["gait"], r["mean_current_A"], r["mean_current_A"] - I_d,
-                      " ".join(f"{x:.3f}" for x in r["per_run_A"]), r["seconds_on_slope"], r["pitch_deg"]]
-                     for r in slope_rows])
+        write_csv(
+            out / "currents.csv",
+            [
+                "condition",
+                "period",
+                "gait",
+                "mean_current_A",
+                "excess_A",
+                "per_run_A",
+                "seconds_measured",
+                "pitch_deg",
+            ],
+            [["level floor (I_d)", 4, GAIT_NAMES[4], I_d, 0.0, "", 30.0, 0.0]]
+            + [
+                [
+                    "slope",
+                    r["period"],
+                    r["gait"],
+                    r["mean_current_A"],
+                    r["mean_current_A"] - I_d,
+                    " ".join(f"{x:.3f}" for x in r["per_run_A"]),
+                    r["seconds_on_slope"],
+                    r["pitch_deg"],
+                ]
+                for r in slope_rows
+            ],
+        )
         closest = min(slope_rows, key=lambda r: abs(r["mean_current_A"] - I_d))
-        lines += ["### The energy-hungry slope: mean current of every gait", "",
-                  f"Default current I_d (the tripod on level floor, measured): **{I_d:.2f} A**; the error's "
-                  f"dead zone Θ = 0.01 of the current sensor's {current_scale():.0f} A full scale = "
-                  f"{0.01 * current_scale():.2f} A.", "",
-                  "| gait on the slope | mean current (A) | minus I_d (A) | runs (A) | measured over (s) |",
-                  "|---|---|---|---|---|"]
-        lines += [f"| p = {r['period']} ({r['gait']}) | {r['mean_current_A']:.2f} | {r['mean_current_A'] - I_d:+.2f} | "
-                  f"{', '.join(f'{x:.2f}' for x in r['per_run_A'])} | {r['seconds_on_slope']:.0f} |" for r in slope_rows]
+        lines += [
+            "### The energy-hungry slope: mean current of every gait",
+            "",
+            f"Default current I_d (the tripod on level floor, measured): **{I_d:.2f} A**; the error's "
+            f"dead zone Θ = 0.01 of the current sensor's {current_scale():.0f} A full scale = "
+            f"{0.01 * current_scale():.2f} A.",
+            "",
+            "| gait on the slope | mean current (A) | minus I_d (A) | runs (A) | measured over (s) |",
+            "|---|---|---|---|---|",
+        ]
+        lines += [
+            f"| p = {r['period']} ({r['gait']}) | {r['mean_current_A']:.2f} | "
+            f"{r['mean_current_A'] - I_d:+.2f} | {', '.join(f'{x:.2f}' for x in r['per_run_A'])} | "
+            f"{r['seconds_on_slope']:.0f} |"
+            for r in slope_rows
+        ]
         lines += ["", f"Closest to I_d: p = {closest['period']} ({closest['gait']}).", ""]
     reload_notes = []
-    lines += ["### Learning and reloading", "",
-              "| example | gait learned | converged after (s) | ω_s | ω_g (gyro) | reload: gait while the stimulus is on | "
-              "reload: weight change | weights |", "|---|---|---|---|---|---|---|---|"]
+    lines += [
+        "### Learning and reloading",
+        "",
+        "| example | gait learned | converged after (s) | ω_s | ω_g (gyro) | "
+        "reload: gait while the stimulus is on | reload: weight change | weights |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
     summary = {}
     for res in results:
         task = TASKS[res["task"]]
@@ -357,40 +485,69 @@ def learning(args: argparse.Namespace) -> int:
             o["closest_period"] = closest["period"]
         summary[task.name] = o
         rows.append(o)
-        plot_fig4b(task, res["rec1"], res["rec2"], res["t_converged"], I_d if task is SLOPE else None,
-                   out / f"learning_{task.name}.png")
+        plot_fig4b(
+            task,
+            res["rec1"],
+            res["rec2"],
+            res["t_converged"],
+            I_d if task is SLOPE else None,
+            out / f"learning_{task.name}.png",
+        )
         conv = "—" if o["converged_s"] is None else f"{o['converged_s']:.0f}"
-        lines.append(f"| {task.name} | p = {o['learned_period']} ({o['learned_gait']}) | {conv} | {o['w_sensor']:.3f} | "
-                     f"{o['w_gyro']:.4f} | {', '.join(f'p = {q}' for q in o['reload_periods_while_on'])}"
-                     f"{' (at once)' if o['reload_selects_at_once'] else ''} | {o['reload_weight_change']:.4f} | "
-                     f"`{res['weights_file']}` |")
+        lines.append(
+            f"| {task.name} | p = {o['learned_period']} ({o['learned_gait']}) | {conv} | "
+            f"{o['w_sensor']:.3f} | {o['w_gyro']:.4f} | "
+            f"{', '.join(f'p = {q}' for q in o['reload_periods_while_on'])}"
+            f"{' (at once)' if o['reload_selects_at_once'] else ''} | {o['reload_weight_change']:.4f} | "
+            f"`{res['weights_file']}` |"
+        )
         if o["reload_selects_at_once"]:
             reload_notes.append(
-                f"{task.name}: the stored weights select p = {o['learned_period']} from the first tick the stimulus is "
-                f"sensed (at {o['reload_sensor_on_s']:.0f} s); ω_s then changes by {o['reload_weight_change']:.3f} "
-                f"({100 * o['reload_weight_change'] / max(abs(o['w_sensor']), 1e-12):.1f} % of its learned value).")
-    keys = ["task", "learned_period", "learned_gait", "converged_s", "w_sensor", "w_gyro", "reload_sensor_on_s",
-            "reload_selects_at_once", "reload_weight_change", "reload_error_max"]
+                f"{task.name}: the stored weights select p = {o['learned_period']} from the first tick the "
+                f"stimulus is sensed (at {o['reload_sensor_on_s']:.0f} s); ω_s then changes by "
+                f"{o['reload_weight_change']:.3f} "
+                f"({100 * o['reload_weight_change'] / max(abs(o['w_sensor']), 1e-12):.1f} % of its learned "
+                "value)."
+            )
+    keys = [
+        "task",
+        "learned_period",
+        "learned_gait",
+        "converged_s",
+        "w_sensor",
+        "w_gyro",
+        "reload_sensor_on_s",
+        "reload_selects_at_once",
+        "reload_weight_change",
+        "reload_error_max",
+    ]
     lines += [""] + [f"- {n}" for n in reload_notes]
     write_csv(out / "learning.csv", keys, [["" if r[k] is None else r[k] for k in keys] for r in rows])
     md = "\n".join(lines) + "\n"
     write_atomic(out / "learning.md", md)
     figs = [f"learning_{n}.png" for n in summary]
-    write_atomic(out / "summary.md",
+    write_atomic(
+        out / "summary.md",
         "## Learning the gait (paper Fig. 4)\n\n"
-        "The learning neuron in the closed loop: experiment 1 learns from scratch and stores the weights, "
-        "experiment 2 loads them. The slope example's world is `learn_slope` (level floor, then a 12° slope of "
-        "loose soil); which gait saves energy there is measured, not assumed: the paper's robot found the slow "
-        "wave (p = 9) on its slope, the learning must stop at whichever gait is closest to I_d on this one.\n\n"
-        + md + "\n"
+        "The learning neuron in the closed loop: experiment 1 learns from scratch and stores the "
+        "weights, experiment 2 loads them. The slope example's world is `learn_slope` (level floor, "
+        "then a 12° slope of loose soil); which gait saves energy there is measured, not assumed: the "
+        "paper's robot found the slow wave (p = 9) on its slope, the learning must stop at whichever "
+        "gait is closest to I_d on this one.\n\n"
+        + md
+        + "\n"
         + "".join(f"![{n}]({n})\n\n" for n in figs)
         + f"Figures: {', '.join(f'`{n}`' for n in figs)}. Data: `learning.csv`"
-        + (", `currents.csv`" if slope_rows else "") + ".\n")
+        + (", `currents.csv`" if slope_rows else "")
+        + ".\n",
+    )
     if not args.quiet:
         print(md)
         print(f"learning: wrote {out / 'learning.md'} in {time.perf_counter() - start:.1f} s")
     slope = summary.get("slope")
     if slope and slope["learned_period"] != slope["closest_period"]:
-        print(f"learning: WARNING learned p = {slope['learned_period']}, but p = {slope['closest_period']} "
-              "is the closest to I_d on the slope")
+        print(
+            f"learning: WARNING learned p = {slope['learned_period']}, but p = {slope['closest_period']} "
+            "is the closest to I_d on the slope"
+        )
     return 0

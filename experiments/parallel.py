@@ -1,4 +1,5 @@
 """Independent closed-loop runs in parallel processes, one pybullet world each."""
+
 from __future__ import annotations
 
 import multiprocessing
@@ -13,8 +14,9 @@ def _indexed(job: tuple[int, Callable[[Any], Any], Any]) -> tuple[int, Any]:
     return k, fn(arg)
 
 
-def run_parallel(fn: Callable[[Any], Any], jobs: Sequence[Any], workers: int = 2, label: str = "",
-                 progress: bool = False) -> list[Any]:
+def run_parallel(
+    fn: Callable[[Any], Any], jobs: Sequence[Any], workers: int = 2, label: str = "", progress: bool = False
+) -> list[Any]:
     """``fn(job)`` for every job, in ``workers`` spawned processes (each opens its own pybullet
     world) or in this one (``workers`` <= 1); the results in job order, a progress bar over the
     finished jobs. ``fn`` must be a module-level function (it is pickled)."""

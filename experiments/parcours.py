@@ -14,6 +14,7 @@ it, the orienting unit, the reflex). It writes the main job's run folder (``reco
 
 A behaviour counts as shown once it lasts ``MIN_EPISODE_S`` without a break.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -67,13 +68,24 @@ def plot_parcours(rec: Recording, world, path: Path) -> None:
     ax_p = fig.add_subplot(gs[1])
     ax_c = fig.add_subplot(gs[2], sharex=ax_p)
     behaviour_trajectory_axes(ax_top, rec, world, labels)
-    ax_top.set_title("B: the parcours from above, the path coloured by the behaviour shown", fontsize=9, loc="left")
+    ax_top.set_title(
+        "B: the parcours from above, the path coloured by the behaviour shown", fontsize=9, loc="left"
+    )
     period_flags_axes(ax_p, rec, labels)
-    ax_p.set_title("the period chosen, the detector flags behind it, the behaviour (colour band)", fontsize=9, loc="left")
-    ctr = rec[MOTOR][:, 0][:, CTR]          # the CTr commands, −1 = leg down (stance)
+    ax_p.set_title(
+        "the period chosen, the detector flags behind it, the behaviour (colour band)", fontsize=9, loc="left"
+    )
+    ctr = rec[MOTOR][:, 0][:, CTR]  # the CTr commands, −1 = leg down (stance)
     t = rec.time
-    ax_c.imshow((ctr.T < -0.99).astype(float), aspect="auto", cmap="Greys", vmin=0, vmax=1,
-                interpolation="nearest", extent=(t[0], t[-1] + rec.dt, len(LEGS) - 0.5, -0.5))
+    ax_c.imshow(
+        (ctr.T < -0.99).astype(float),
+        aspect="auto",
+        cmap="Greys",
+        vmin=0,
+        vmax=1,
+        interpolation="nearest",
+        extent=(t[0], t[-1] + rec.dt, len(LEGS) - 0.5, -0.5),
+    )
     ax_c.set_yticks(range(len(LEGS)), LEGS, fontsize=7)
     ax_c.set_xlabel("t (s)", fontsize=8)
     ax_c.set_title("C: CTr motor signals (black: leg down, stance)", fontsize=9, loc="left")
@@ -92,12 +104,21 @@ def write_parcours(out: Path, rec: Recording, world, seed: int) -> dict[str, Any
     out.mkdir(parents=True, exist_ok=True)
     eps = shown(rec)
     x = rec[POSE][:, 0, 0]
-    write_csv(out / "behaviours.csv", ["behaviour", "start_s", "end_s", "x_m"],
-              [[b, round(t0, 2), round(t1, 2), round(float(x[int(t0 / rec.dt)]), 3)] for b, t0, t1 in eps])
+    write_csv(
+        out / "behaviours.csv",
+        ["behaviour", "start_s", "end_s", "x_m"],
+        [[b, round(t0, 2), round(t1, 2), round(float(x[int(t0 / rec.dt)]), 3)] for b, t0, t1 in eps],
+    )
     kinds = distinct(eps)
-    result = {"world": world.name, "seed": seed, "simulated_s": rec.ticks * rec.dt,
-              "min_episode_s": MIN_EPISODE_S, "behaviours_shown": len(kinds), "behaviours": kinds,
-              "episodes": [{"behaviour": b, "start_s": round(t0, 2), "end_s": round(t1, 2)} for b, t0, t1 in eps]}
+    result = {
+        "world": world.name,
+        "seed": seed,
+        "simulated_s": rec.ticks * rec.dt,
+        "min_episode_s": MIN_EPISODE_S,
+        "behaviours_shown": len(kinds),
+        "behaviours": kinds,
+        "episodes": [{"behaviour": b, "start_s": round(t0, 2), "end_s": round(t1, 2)} for b, t0, t1 in eps],
+    }
     write_atomic(out / "parcours.json", json.dumps(result, indent=2) + "\n")
     plot_parcours(rec, world, out / "parcours.png")
     return result
@@ -107,8 +128,10 @@ def write_parcours(out: Path, rec: Recording, world, seed: int) -> dict[str, Any
 def parcours(args: argparse.Namespace) -> int:
     rec, world, wall = run_parcours(args.seed, args.seconds, args.world, progress=not args.quiet)
     out = Path(args.out)
-    write_run(out, rec, world, args, "completed", wall)   # the main job's run folder
+    write_run(out, rec, world, args, "completed", wall)  # the main job's run folder
     result = write_parcours(out, rec, world, args.seed)
     if not args.quiet:
-        print(f"parcours: {result['behaviours_shown']} behaviours shown: " + " -> ".join(result["behaviours"]))
+        print(
+            f"parcours: {result['behaviours_shown']} behaviours shown: " + " -> ".join(result["behaviours"])
+        )
     return 0

@@ -4,6 +4,7 @@ Each experiment module registers itself with :func:`experiment`: a function that
 command-line options to an argparse parser, and a function ``run(args) -> int``. An experiment
 registered with ``results=True`` belongs on the results page (``experiments/results.py``).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -27,13 +28,16 @@ class Experiment:
 REGISTRY: dict[str, Experiment] = {}
 
 
-def experiment(name: str, help: str, add_arguments: Callable[[argparse.ArgumentParser], None],
-               results: bool = False):
+def experiment(
+    name: str, help: str, add_arguments: Callable[[argparse.ArgumentParser], None], results: bool = False
+):
     """Decorator registering ``run(args) -> int`` as experiment ``name``; ``results=True`` puts its
     ``summary.md`` on the results page."""
+
     def deco(run: Callable[[argparse.Namespace], int]):
         REGISTRY[name] = Experiment(name, help, add_arguments, run, results)
         return run
+
     return deco
 
 

@@ -8,6 +8,7 @@ options; each writes a ``summary.md`` into its folder), and writes ``results.md`
 table, one section per scenario with its figure and checks, and the sections of the other
 experiments. Figures go to ``results/`` next to the page.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -25,19 +26,26 @@ FIGURES = "results"
 
 
 def _args(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--seeds", type=lambda s: [int(v) for v in s.split(",")], default=[0, 1],
-                   help="sensor-noise seeds of every scenario (default 0,1); figures show the first")
-    p.add_argument("--scenarios", type=lambda s: s.split(","), default=None,
-                   help="only these scenarios (default all)")
+    p.add_argument(
+        "--seeds",
+        type=lambda s: [int(v) for v in s.split(",")],
+        default=[0, 1],
+        help="sensor-noise seeds of every scenario (default 0,1); figures show the first",
+    )
+    p.add_argument(
+        "--scenarios", type=lambda s: s.split(","), default=None, help="only these scenarios (default all)"
+    )
     p.add_argument("--workers", type=int, default=2, help="scenario runs in parallel (default 2)")
     p.add_argument("--no-parcours", action="store_true", help="leave the parcours out")
-    p.add_argument("--no-others", action="store_true",
-                   help="leave out the experiments registered with results=True")
+    p.add_argument(
+        "--no-others", action="store_true", help="leave out the experiments registered with results=True"
+    )
 
 
 def _scenario_job(job: tuple[str, int, str | None]) -> dict[str, Any]:
     """One scenario run in a worker process: its verdict, and its figure if ``png`` is given."""
     from .scenarios import plot_run, run_scenario, verdict
+
     name, seed, png = job
     run = run_scenario(name, seed)
     v = verdict(run)
@@ -46,8 +54,9 @@ def _scenario_job(job: tuple[str, int, str | None]) -> dict[str, Any]:
     return v
 
 
-def run_scenarios(names: list[str], seeds: list[int], fig_dir: Path, workers: int,
-                  progress: bool = False) -> dict[tuple[str, int], dict]:
+def run_scenarios(
+    names: list[str], seeds: list[int], fig_dir: Path, workers: int, progress: bool = False
+) -> dict[tuple[str, int], dict]:
     jobs = [(n, s, str(fig_dir / f"{n}.png") if s == seeds[0] else None) for n in names for s in seeds]
     verdicts = run_parallel(_scenario_job, jobs, workers, "scenarios", progress)
     return {(j[0], j[1]): v for j, v in zip(jobs, verdicts)}
@@ -63,25 +72,39 @@ def _fmt(value) -> str:
 
 def scenarios_section(verdicts: dict[tuple[str, int], dict], names: list[str], seeds: list[int]) -> str:
     from .scenarios import SCENARIOS
-    lines = ["## Table 1 as scenarios", "",
-             "Each scenario is a world (`robots/worlds/scenario_*.yaml`), a start pose, stimuli and a judge "
-             "computed from the recording (`experiments/scenarios.py`); run one with "
-             "`cpgflow scenario NAME [--seed S]`. A verdict passes when every check passes.", "",
-             "| scenario | Table 1 | expected | " + " | ".join(f"seed {s}" for s in seeds) + " | wall s |",
-             "|---|---|---|" + "---|" * len(seeds) + "---|"]
+
+    lines = [
+        "## Table 1 as scenarios",
+        "",
+        "Each scenario is a world (`robots/worlds/scenario_*.yaml`), a start pose, stimuli and a judge "
+        "computed from the recording (`experiments/scenarios.py`); run one with "
+        "`cpgflow scenario NAME [--seed S]`. A verdict passes when every check passes.",
+        "",
+        "| scenario | Table 1 | expected | " + " | ".join(f"seed {s}" for s in seeds) + " | wall s |",
+        "|---|---|---|" + "---|" * len(seeds) + "---|",
+    ]
     for n in names:
         sc = SCENARIOS[n]
         cells = ["passed" if verdicts[(n, s)]["passed"] else "**FAILED**" for s in seeds]
         wall = sum(verdicts[(n, s)]["wall_s"] for s in seeds) / len(seeds)
-        lines.append(f"| [`{n}`](#{n.replace('_', '-')}) | {sc.row} | {sc.expect} | " + " | ".join(cells)
-                     + f" | {wall:.1f} |")
+        lines.append(
+            f"| [`{n}`](#{n.replace('_', '-')}) | {sc.row} | {sc.expect} | "
+            + " | ".join(cells)
+            + f" | {wall:.1f} |"
+        )
     for n in names:
         sc = SCENARIOS[n]
         v0 = verdicts[(n, seeds[0])]
-        lines += ["", f"### {n}", "", f"**{sc.row}** → {sc.expect}. World `{sc.world}`, {sc.seconds:g} s simulated. "
-                  + " ".join(sc.doc.split()), "",
-                  "| check | threshold | " + " | ".join(f"seed {s}" for s in seeds) + " |",
-                  "|---|---|" + "---|" * len(seeds)]
+        lines += [
+            "",
+            f"### {n}",
+            "",
+            f"**{sc.row}** → {sc.expect}. World `{sc.world}`, {sc.seconds:g} s simulated. "
+            + " ".join(sc.doc.split()),
+            "",
+            "| check | threshold | " + " | ".join(f"seed {s}" for s in seeds) + " |",
+            "|---|---|" + "---|" * len(seeds),
+        ]
         for k, c in enumerate(v0["checks"]):
             vals = []
             for s in seeds:
@@ -89,24 +112,38 @@ def scenarios_section(verdicts: dict[tuple[str, int], dict], names: list[str], s
                 vals.append(_fmt(ck["value"]) + ("" if ck["passed"] else " ✗"))
             lines.append(f"| {c['name']} | {c['op']} {_fmt(c['threshold'])} | " + " | ".join(vals) + " |")
         periods = ", ".join(f"p = {p}: {t:.0f} s" for p, t in v0["time_in_period_s"].items())
-        lines += ["", f"Time per period (seed {seeds[0]}): {periods}.", "",
-                  f"![{n}]({FIGURES}/{n}.png)"]
+        lines += ["", f"Time per period (seed {seeds[0]}): {periods}.", "", f"![{n}]({FIGURES}/{n}.png)"]
     return "\n".join(lines) + "\n"
 
 
 def parcours_section(result: dict[str, Any], seconds: float) -> str:
-    eps = "\n".join(f"| {e['start_s']:.0f}–{e['end_s']:.0f} s | {e['behaviour']} |" for e in result["episodes"])
-    return "\n".join([
-        "## The parcours (Fig. 3B, C)", "",
-        f"One continuous run of {seconds:g} s in `robots/worlds/parcours.yaml` "
-        "(`cpgflow experiment parcours`), between barriers: level floor with a predator attack, a gentle "
-        "incline, an upward slope, rough ground with holes, a downward slope, a lamp. The behaviour at each tick is "
-        "read from the recording (the period chosen and the detector flag behind it, the orienting unit, the "
-        f"reflex); an episode counts from {result['min_episode_s']:g} s on. "
-        f"**{result['behaviours_shown']} distinct behaviours**, in order of first appearance: "
-        + " → ".join(result["behaviours"]) + ".", "",
-        f"![parcours]({FIGURES}/parcours/parcours.png)", "",
-        "| time | behaviour |", "|---|---|", eps]) + "\n"
+    eps = "\n".join(
+        f"| {e['start_s']:.0f}–{e['end_s']:.0f} s | {e['behaviour']} |" for e in result["episodes"]
+    )
+    return (
+        "\n".join(
+            [
+                "## The parcours (Fig. 3B, C)",
+                "",
+                f"One continuous run of {seconds:g} s in `robots/worlds/parcours.yaml` "
+                "(`cpgflow experiment parcours`), between barriers: level floor with a predator attack, "
+                "a gentle incline, an upward slope, rough ground with holes, a downward slope, a lamp. The "
+                "behaviour at each tick is read from the recording (the period chosen and the detector flag "
+                f"behind it, the orienting unit, the reflex); an episode counts from "
+                f"{result['min_episode_s']:g} s on. "
+                f"**{result['behaviours_shown']} distinct behaviours**, in order of first appearance: "
+                + " → ".join(result["behaviours"])
+                + ".",
+                "",
+                f"![parcours]({FIGURES}/parcours/parcours.png)",
+                "",
+                "| time | behaviour |",
+                "|---|---|",
+                eps,
+            ]
+        )
+        + "\n"
+    )
 
 
 def other_sections(fig_dir: Path, out: Path, quiet: bool) -> str:
@@ -133,8 +170,11 @@ def other_sections(fig_dir: Path, out: Path, quiet: bool) -> str:
     return "\n".join(parts)
 
 
-@experiment("results", "every scenario's verdict and figure, the parcours and the other results: "
-            "docs/results.md (--out docs)", _args)
+@experiment(
+    "results",
+    "every scenario's verdict and figure, the parcours and the other results: docs/results.md (--out docs)",
+    _args,
+)
 def results(args: argparse.Namespace) -> int:
     from .parcours import SECONDS, run_parcours, write_parcours
     from .scenarios import SCENARIOS
@@ -148,16 +188,23 @@ def results(args: argparse.Namespace) -> int:
     sections = [scenarios_section(verdicts, names, args.seeds)]
     if not args.no_parcours:
         rec, world, _ = run_parcours(args.seeds[0], SECONDS, progress=not args.quiet)
-        sections.append(parcours_section(write_parcours(fig_dir / "parcours", rec, world, args.seeds[0]), SECONDS))
+        sections.append(
+            parcours_section(write_parcours(fig_dir / "parcours", rec, world, args.seeds[0]), SECONDS)
+        )
     if not args.no_others:
         sections.append(other_sections(fig_dir, out, args.quiet))
     failed = [f"{n} (seed {s})" for (n, s), v in verdicts.items() if not v["passed"]]
-    head = ["# Results", "",
-            "Regenerate with `cpgflow experiment results --out docs` "
-            f"(this page: {time.perf_counter() - start:.0f} s of wall time on the project's 2-core machine). "
-            f"{len(verdicts) - len(failed)} of {len(verdicts)} scenario runs passed"
-            + (f"; failed: {', '.join(failed)}." if failed else "."), ""]
+    head = [
+        "# Results",
+        "",
+        "Regenerate with `cpgflow experiment results --out docs` "
+        f"(this page: {time.perf_counter() - start:.0f} s of wall time on the project's 2-core machine). "
+        f"{len(verdicts) - len(failed)} of {len(verdicts)} scenario runs passed"
+        + (f"; failed: {', '.join(failed)}." if failed else "."),
+        "",
+    ]
     write_atomic(out / "results.md", "\n".join(head) + "\n" + "\n".join(sections))
     if not args.quiet:
-        print(f"results: {len(verdicts) - len(failed)}/{len(verdicts)} scenario runs passed -> {out / 'results.md'}")
+        passed = len(verdicts) - len(failed)
+        print(f"results: {passed}/{len(verdicts)} scenario runs passed -> {out / 'results.md'}")
     return 0 if not failed else 1

@@ -28,19 +28,22 @@ leg leaves 2.0 feet off the ground on average in the tetrapod gait and 1.8 in th
 against 1.45 and 0.9 when walking freely on level floor, while the shipped defaults
 (preprocessing.yaml) wait for more than three feet, the robot straddling a crest.
 """
+
 from __future__ import annotations
 
 import argparse
 import math
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any
 
 import numpy as np
 
 from cpgflow.blocks.motor import LEGS
 from cpgflow.runtime import parse_set
+from cpgflow.runtime.commands import add_set
 from cpgflow.runtime.files import write_atomic, write_csv
 
 from .closed_loop.graph import closed_loop_graph, simulate
@@ -77,10 +80,10 @@ class Trap:
     half_y: float
 
     @classmethod
-    def of(cls, world) -> "Trap":
+    def of(cls, world) -> Trap:
         hole = world.terrain.holes[0]
         hx, hy = hole.size[0] / 2, hole.size[1] / 2
-        for o in world.obstacles:   # the kerb boxes around the pit
+        for o in world.obstacles:  # the kerb boxes around the pit
             hx = max(hx, abs(o.position[0] - hole.position[0]) + o.size[0] / 2)
             hy = max(hy, abs(o.position[1] - hole.position[1]) + o.size[1] / 2)
         return cls(hole.position[0], hole.position[1], hx, hy)
@@ -95,8 +98,10 @@ def trap_world(seed: int, folder: Path, world: str = WORLD) -> Path:
     rng = np.random.default_rng(seed)
     dx, dy = rng.uniform(-JITTER_M, JITTER_M, 2)
     yaw = rng.uniform(-JITTER_DEG, JITTER_DEG)
-    start = Start(position=(w.start.position[0] + float(dx), w.start.position[1] + float(dy)),
-                  yaw_deg=w.start.yaw_deg + float(yaw))
+    start = Start(
+        position=(w.start.position[0] + float(dx), w.start.position[1] + float(dy)),
+        yaw_deg=w.start.yaw_deg + float(yaw),
+    )
     w = w.model_copy(update={"start": start, "name": f"{w.name}_seed{seed}"})
     path = folder / f"{w.name}.yaml"
     write_atomic(path, dump_yaml(w.model_dump(mode="json", exclude_none=True)))
@@ -108,7 +113,7 @@ def escape_times(rec, trap: Trap, i: int = 0) -> tuple[float | None, float | Non
     """(leg freed, robot escaped) in s from the start, None if it did not happen."""
     foot = rec[FEET][:, i, LEG]
     inside = (np.abs(foot[:, 0] - trap.x) < trap.half_x) & (np.abs(foot[:, 1] - trap.y) < trap.half_y)
-    k = len(inside) - int(np.argmax(inside[::-1])) if inside.any() else 0   # first tick after the last inside
+    k = len(inside) - int(np.argmax(inside[::-1])) if inside.any() else 0  # first tick after the last inside
     pose = rec[POSE][:, i]
     away = np.flatnonzero(np.hypot(pose[:, 0] - trap.x, pose[:, 1] - trap.y) > AWAY_M)
     freed = k * rec.dt if k < len(inside) else None
@@ -121,8 +126,8 @@ def run_trial(job: tuple[str | int, int, float, str, tuple]) -> dict[str, Any]:
     from cpgflow.robots.worlds import load_world
 
     period, switch = None, ()
-    if str(condition).startswith(SWITCH):   # the normal controller, a periodic gait instead of chaos
-        switch = ((SELECTOR_PERIODS, {"losing_contact": int(str(condition)[len(SWITCH):])}),)
+    if str(condition).startswith(SWITCH):  # the normal controller, a periodic gait instead of chaos
+        switch = ((SELECTOR_PERIODS, {"losing_contact": int(str(condition)[len(SWITCH) :])}),)
     elif condition != CHAOS:
         period = int(condition)
     g = closed_loop_graph(world=world, period=period, seed=seed, sets=[*CONTACT_SETS, *switch, *sets])
@@ -132,18 +137,31 @@ def run_trial(job: tuple[str | int, int, float, str, tuple]) -> dict[str, Any]:
     p = rec[PERIOD][:, 0]
     pose = rec[POSE][:, 0]
     return {
-        "condition": str(condition), "seed": seed, "escaped": escaped is not None,
-        "t_escape_s": escaped, "t_leg_freed_s": freed,
+        "condition": str(condition),
+        "seed": seed,
+        "escaped": escaped is not None,
+        "t_escape_s": escaped,
+        "t_leg_freed_s": freed,
         "chaos_s": float(np.count_nonzero(p == 0) * rec.dt),
         "max_distance_m": float(np.hypot(pose[:, 0] - trap.x, pose[:, 1] - trap.y).max()),
         # traces for the figure
-        "t": rec.time, "on": contacts(rec), "p": p, "foot_z": rec[FEET][:, 0, LEG, 2],
+        "t": rec.time,
+        "on": contacts(rec),
+        "p": p,
+        "foot_z": rec[FEET][:, 0, LEG, 2],
     }
 
 
-def run_trials(conditions: Sequence[str | int], seeds: Sequence[int], seconds: float, folder: Path,
-               workers: int = 2, sets: Sequence[tuple[str, Any]] = (), progress: bool = False,
-               world: str = WORLD) -> list[dict[str, Any]]:
+def run_trials(
+    conditions: Sequence[str | int],
+    seeds: Sequence[int],
+    seconds: float,
+    folder: Path,
+    workers: int = 2,
+    sets: Sequence[tuple[str, Any]] = (),
+    progress: bool = False,
+    world: str = WORLD,
+) -> list[dict[str, Any]]:
     """Every condition for every seed, in ``workers`` processes; rows in (condition, seed) order."""
     worlds = {s: str(trap_world(s, folder, world)) for s in seeds}
     jobs = [(c, s, seconds, worlds[s], tuple(sets)) for c in conditions for s in seeds]
@@ -155,7 +173,7 @@ def label(condition: str) -> str:
     if condition == CHAOS:
         return "chaos (normal controller: losing contact → p = 0)"
     if condition.startswith(SWITCH):
-        k = int(condition[len(SWITCH):])
+        k = int(condition[len(SWITCH) :])
         return f"normal controller, losing contact → p = {k} ({GAIT_NAMES.get(k, '')})"
     return f"periodic p = {condition} ({GAIT_NAMES.get(int(condition), '')}), forced"
 
@@ -164,7 +182,7 @@ def mcnemar_p(b: int, c: int) -> float:
     """One-sided exact McNemar test for paired trials: the probability of ``b`` or more of the
     ``b + c`` discordant seeds going the first condition's way if both were equally good."""
     n = b + c
-    return 1.0 if n == 0 else sum(math.comb(n, k) for k in range(b, n + 1)) / 2 ** n
+    return 1.0 if n == 0 else sum(math.comb(n, k) for k in range(b, n + 1)) / 2**n
 
 
 def table(rows: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
@@ -177,11 +195,18 @@ def table(rows: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
         rs = [r for r in rows if r["condition"] == c]
         esc = [r["t_escape_s"] for r in rs if r["escaped"]]
         freed = [r["t_leg_freed_s"] for r in rs if r["t_leg_freed_s"] is not None]
-        row = {"condition": c, "escaped": len(esc), "seeds": len(rs),
-               "median_escape_s": float(np.median(esc)) if esc else None,
-               "leg_freed": len(freed), "median_leg_freed_s": float(np.median(freed)) if freed else None,
-               "median_chaos_s": float(np.median([r["chaos_s"] for r in rs])),
-               "chaos_only": None, "this_only": None, "p_chaos_better": None}
+        row = {
+            "condition": c,
+            "escaped": len(esc),
+            "seeds": len(rs),
+            "median_escape_s": float(np.median(esc)) if esc else None,
+            "leg_freed": len(freed),
+            "median_leg_freed_s": float(np.median(freed)) if freed else None,
+            "median_chaos_s": float(np.median([r["chaos_s"] for r in rs])),
+            "chaos_only": None,
+            "this_only": None,
+            "p_chaos_better": None,
+        }
         if c != CHAOS and chaos:
             paired = [(chaos[r["seed"]], r["escaped"]) for r in rs if r["seed"] in chaos]
             b = sum(1 for x, y in paired if x and not y)
@@ -196,33 +221,41 @@ def _s(x: float | None) -> str:
 
 
 def markdown_table(summary: Sequence[dict[str, Any]], seconds: float) -> str:
-    lines = [f"| controller | escaped (base > {AWAY_M:.2f} m from the pit within {seconds:.0f} s) | "
-             "median time to escape (s) | leg freed | median time to free the leg (s) | median time in chaos (s) | "
-             "same seeds: only chaos escaped / only this | p (chaos escapes more often) |",
-             "|---|---|---|---|---|---|---|---|"]
+    lines = [
+        f"| controller | escaped (base > {AWAY_M:.2f} m from the pit within {seconds:.0f} s) | "
+        "median time to escape (s) | leg freed | median time to free the leg (s) | "
+        "median time in chaos (s) | same seeds: only chaos escaped / only this | "
+        "p (chaos escapes more often) |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
     for s in summary:
         paired = "—" if s["chaos_only"] is None else f"{s['chaos_only']} / {s['this_only']}"
         p = "—" if s["p_chaos_better"] is None else f"{s['p_chaos_better']:.3g}"
-        lines.append(f"| {label(s['condition'])} | {s['escaped']}/{s['seeds']} | {_s(s['median_escape_s'])} | "
-                     f"{s['leg_freed']}/{s['seeds']} | {_s(s['median_leg_freed_s'])} | {_s(s['median_chaos_s'])} | "
-                     f"{paired} | {p} |")
+        lines.append(
+            f"| {label(s['condition'])} | {s['escaped']}/{s['seeds']} | {_s(s['median_escape_s'])} | "
+            f"{s['leg_freed']}/{s['seeds']} | {_s(s['median_leg_freed_s'])} | {_s(s['median_chaos_s'])} | "
+            f"{paired} | {p} |"
+        )
     return "\n".join(lines) + "\n\np: one-sided exact McNemar test over the paired seeds.\n"
 
 
 def plot_contacts(chaos: dict[str, Any], periodic: dict[str, Any], kerb: float, path: Path) -> None:
     """Fig. 3D, E: the foot contacts of one seed with chaos and with a periodic gait, the period
     and the height of the caught foot."""
-    fig, axes = pyplot().subplots(6, 1, figsize=(11, 7.5), sharex=True,
-                             gridspec_kw={"height_ratios": [1, 4, 1.6, 1, 4, 1.6]})
+    fig, axes = pyplot().subplots(
+        6, 1, figsize=(11, 7.5), sharex=True, gridspec_kw={"height_ratios": [1, 4, 1.6, 1, 4, 1.6]}
+    )
     for k, (r, letter) in enumerate(((chaos, "D"), (periodic, "E"))):
-        ax_p, ax_fc, ax_z = axes[3 * k: 3 * k + 3]
+        ax_p, ax_fc, ax_z = axes[3 * k : 3 * k + 3]
         t = r["t"]
         ax_p.step(t, r["p"], where="post", color="black", lw=0.8)
         ax_p.set_ylim(-0.5, 9.5)
         ax_p.set_yticks([0, 5, 9])
         ax_p.set_ylabel("p", fontsize=8)
-        outcome = (f"escaped at {r['t_escape_s']:.1f} s" if r["escaped"] else "did not escape")
-        ax_p.set_title(f"{letter}: {label(r['condition'])}, seed {r['seed']}: {outcome}", fontsize=9, loc="left")
+        outcome = f"escaped at {r['t_escape_s']:.1f} s" if r["escaped"] else "did not escape"
+        ax_p.set_title(
+            f"{letter}: {label(r['condition'])}, seed {r['seed']}: {outcome}", fontsize=9, loc="left"
+        )
         footfall_axes(ax_fc, r["on"], t)
         ax_z.plot(t, 100 * r["foot_z"], color="tab:blue", lw=0.7)
         ax_z.axhline(100 * kerb, color="tab:red", lw=0.8, ls="--")
@@ -234,8 +267,11 @@ def plot_contacts(chaos: dict[str, Any], periodic: dict[str, Any], kerb: float, 
                 if when is not None:
                     ax.axvline(when, color="tab:green", lw=1.0, ls=style)
     axes[-1].set_xlabel("t (s)")
-    fig.suptitle(f"{LEGS[LEG]} caught in a pit (black: foot on the ground; red dashed: the kerb; green: "
-                 "leg freed (dotted), robot escaped (solid))", fontsize=9)
+    fig.suptitle(
+        f"{LEGS[LEG]} caught in a pit (black: foot on the ground; red dashed: the kerb; green: "
+        "leg freed (dotted), robot escaped (solid))",
+        fontsize=9,
+    )
     save(fig, path)
 
 
@@ -251,6 +287,7 @@ def pick_pair(rows: Sequence[dict[str, Any]], periodic: str) -> tuple[dict[str, 
 
 def kerb_height(world: str = WORLD) -> float:
     from cpgflow.robots.worlds import load_world
+
     return max((o.size[2] for o in load_world(world).obstacles), default=0.0)
 
 
@@ -259,7 +296,7 @@ def _conditions(text: str) -> list[str]:
     """``--periods``: comma-separated K (a forced period) or lcK (losing contact selects K)."""
     items = [v.strip() for v in text.split(",")]
     for v in items:
-        k = v[len(SWITCH):] if v.startswith(SWITCH) else v
+        k = v[len(SWITCH) :] if v.startswith(SWITCH) else v
         if not k.isdigit() or not 1 <= int(k) <= 12:
             raise argparse.ArgumentTypeError(f"{v!r} is neither a period K (1-12) nor lcK")
     return items
@@ -268,25 +305,42 @@ def _conditions(text: str) -> list[str]:
 def _args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--seeds", type=int, default=20, help="trials per condition, seeds 1..N (default 20)")
     p.add_argument("--seconds", type=float, default=90.0, help="simulated seconds per trial (default 90)")
-    p.add_argument("--periods", type=_conditions, default=["5", "8", "lc8"],
-                   help="periodic conditions to compare: K forces period K throughout, lcK is the normal "
-                        "controller with period K instead of chaos on losing ground contact (default "
-                        "5,8,lc8: the level-floor and the rough-terrain gait, and a switch to the latter)")
+    p.add_argument(
+        "--periods",
+        type=_conditions,
+        default=["5", "8", "lc8"],
+        help="periodic conditions to compare: K forces period K throughout, lcK is the normal "
+        "controller with period K instead of chaos on losing ground contact (default "
+        "5,8,lc8: the level-floor and the rough-terrain gait, and a switch to the latter)",
+    )
     p.add_argument("--workers", type=int, default=2, help="processes, one pybullet world each (default 2)")
-    p.add_argument("--world", default=WORLD, help=f"a trap world: its first terrain hole is the pit (default {WORLD})")
-    p.add_argument("--set", action="append", default=[], metavar="BLOCK.PARAM=VALUE",
-                   help="override a closed-loop graph parameter in every trial (repeatable)")
+    p.add_argument(
+        "--world", default=WORLD, help=f"a trap world: its first terrain hole is the pit (default {WORLD})"
+    )
+    add_set(p)  # a closed-loop graph parameter, in every run
 
 
-@experiment("untrapping", "a leg caught in a hole: chaos frees it, periodic gaits do not (Fig. 3D, E)", _args,
-            results=True)
+@experiment(
+    "untrapping",
+    "a leg caught in a hole: chaos frees it, periodic gaits do not (Fig. 3D, E)",
+    _args,
+    results=True,
+)
 def untrapping(args: argparse.Namespace) -> int:
     start = time.perf_counter()
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     conditions = [CHAOS, *args.periods]
-    rows = run_trials(conditions, range(1, args.seeds + 1), args.seconds, out / "worlds", args.workers,
-                      parse_set(args.set), progress=not args.quiet, world=args.world)
+    rows = run_trials(
+        conditions,
+        range(1, args.seeds + 1),
+        args.seconds,
+        out / "worlds",
+        args.workers,
+        parse_set(args.set),
+        progress=not args.quiet,
+        world=args.world,
+    )
     keys = ["condition", "seed", "escaped", "t_escape_s", "t_leg_freed_s", "chaos_s", "max_distance_m"]
     write_csv(out / "untrapping.csv", keys, [["" if r[k] is None else r[k] for k in keys] for r in rows])
     summary = table(rows)
@@ -296,21 +350,33 @@ def untrapping(args: argparse.Namespace) -> int:
     if pair:
         plot_contacts(*pair, kerb_height(args.world), out / "untrapping.png")
     sets = ", ".join(f"`{k} = {v}`" for k, v in CONTACT_SETS)
-    write_atomic(out / "summary.md",
+    write_atomic(
+        out / "summary.md",
         "## Self-untrapping (paper Fig. 3D, E)\n\n"
         f"World `{args.world}`: the right front foot starts in a pit 8 cm wide and 10 cm deep behind a "
-        f"{100 * kerb_height(args.world):.2f} cm kerb; {args.seeds} seeds (sensor noise and a start offset of "
-        f"±{1000 * JITTER_M:.0f} mm, ±{JITTER_DEG:g}°), {args.seconds:.0f} s each. Losing ground contact: {sets} (the shipped detector "
-        "waits for more than three feet off, the robot stranded on a crest; a single caught leg leaves 1.8-2.0 feet "
-        "off on average, against 0.9-1.45 walking freely on level floor).\n\n"
-        + md + ("\n![foot contacts with chaos and with a periodic gait](untrapping.png)\n\n"
-                "Figures: `untrapping.png`. Data: `untrapping.csv`.\n" if pair else ""))
+        f"{100 * kerb_height(args.world):.2f} cm kerb; {args.seeds} seeds (sensor noise and a start offset "
+        f"of ±{1000 * JITTER_M:.0f} mm, ±{JITTER_DEG:g}°), {args.seconds:.0f} s each. Losing ground "
+        f"contact: {sets} (the shipped detector waits for more than three feet off, the robot stranded on "
+        "a crest; a single caught leg leaves 1.8-2.0 feet off on average, against 0.9-1.45 walking "
+        "freely on level floor).\n\n"
+        + md
+        + (
+            "\n![foot contacts with chaos and with a periodic gait](untrapping.png)\n\n"
+            "Figures: `untrapping.png`. Data: `untrapping.csv`.\n"
+            if pair
+            else ""
+        ),
+    )
     if not args.quiet:
         for s in summary:
-            print(f"{label(s['condition'])}: escaped {s['escaped']}/{s['seeds']}, median "
-                  f"{_s(s['median_escape_s'])} s; leg freed {s['leg_freed']}/{s['seeds']}")
-        print(f"untrapping: wrote {out / 'untrapping.md'}, {out / 'untrapping.png'} in "
-              f"{time.perf_counter() - start:.1f} s")
+            print(
+                f"{label(s['condition'])}: escaped {s['escaped']}/{s['seeds']}, median "
+                f"{_s(s['median_escape_s'])} s; leg freed {s['leg_freed']}/{s['seeds']}"
+            )
+        print(
+            f"untrapping: wrote {out / 'untrapping.md'}, {out / 'untrapping.png'} in "
+            f"{time.perf_counter() - start:.1f} s"
+        )
     chaos, *periodic = summary
     weak = [label(s["condition"]) for s in periodic if not chaos["escaped"] > s["escaped"]]
     if weak:

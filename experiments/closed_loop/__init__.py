@@ -10,20 +10,64 @@ the library every closed-loop experiment builds on.
 
 The names below are the ones the other experiments, the tests and the examples import.
 """
+
 from __future__ import annotations
 
 from cpgflow.blocks.motor import LEGS
 
 from ..figures import pyplot as _pyplot
 from .gaits import gaits, run_gait
-from .graph import GRAPH, close_robot, closed_loop_graph, param_value, robot_block, simulate, ticks_for, world_of
+from .graph import (
+    GRAPH,
+    close_robot,
+    closed_loop_graph,
+    param_value,
+    robot_block,
+    simulate,
+    ticks_for,
+    world_of,
+)
 from .main_job import MAIN_OUT, MAIN_SECONDS, MAIN_WORLD, main_job, write_run
 from .metrics import CONTACT_N, FALL_TILT_DEG, GAIT_NAMES, contacts, cycle_ticks, falls, speed, summary
 from .paths import FC, FEET, FORCE, MU, PERIOD, POSE
 from .plots import draw_world, footfall_axes, period_colours, plot_footfall, plot_period, plot_trajectory
 
-__all__ = ["CONTACT_N", "FALL_TILT_DEG", "FC", "FEET", "FORCE", "GAIT_NAMES", "GRAPH", "LEGS", "MAIN_OUT",
-           "MAIN_SECONDS", "MAIN_WORLD", "MU", "PERIOD", "POSE", "_pyplot", "close_robot", "closed_loop_graph",
-           "contacts", "cycle_ticks", "draw_world", "falls", "footfall_axes", "gaits", "main_job",
-           "param_value", "period_colours", "plot_footfall", "plot_period", "plot_trajectory", "robot_block",
-           "run_gait", "simulate", "speed", "summary", "ticks_for", "world_of", "write_run"]
+__all__ = [
+    "CONTACT_N",
+    "FALL_TILT_DEG",
+    "FC",
+    "FEET",
+    "FORCE",
+    "GAIT_NAMES",
+    "GRAPH",
+    "LEGS",
+    "MAIN_OUT",
+    "MAIN_SECONDS",
+    "MAIN_WORLD",
+    "MU",
+    "PERIOD",
+    "POSE",
+    "_pyplot",
+    "close_robot",
+    "closed_loop_graph",
+    "contacts",
+    "cycle_ticks",
+    "draw_world",
+    "falls",
+    "footfall_axes",
+    "gaits",
+    "main_job",
+    "param_value",
+    "period_colours",
+    "plot_footfall",
+    "plot_period",
+    "plot_trajectory",
+    "robot_block",
+    "run_gait",
+    "simulate",
+    "speed",
+    "summary",
+    "ticks_for",
+    "world_of",
+    "write_run",
+]

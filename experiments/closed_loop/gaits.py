@@ -11,9 +11,9 @@ first try (cm/s) [*]   0.22      6.60      4.22      1.52      1.42      1.13
 defaults (cm/s)        0.00      6.84      2.65      1.32      0.89      0.77
 =====================  ========  ========  ========  ========  ========  ========
 
-- [*] measured over 10..30 s. First try: the model's windows as they are (FTi 0..20°), servo gain 0.3, 50 solver
-  iterations. Speeds fell, but the FTi neurons swing the foot 1 cm up and down out of step with
-  CTr (lowest at lift-off, highest at touch-down): the hind legs were off the ground 75 % of the
+- [*] measured over 10..30 s. First try: the model's windows as they are (FTi 0..20°), servo gain
+  0.3, 50 solver iterations. Speeds fell, but the FTi neurons swing the foot 1 cm up and down out
+  of step with CTr (lowest at lift-off, highest at touch-down): the hind legs were off the ground 75 % of the
   tripod cycle, p = 1 stood on four legs, the robot turned up to 50° in 30 s, and the foot
   contacts read three of six feet off on level floor. FTi is now held at its neutral 10°; a 10°
   window (AMOS II's width) still left 2.7 feet off.
@@ -29,6 +29,7 @@ defaults (cm/s)        0.00      6.84      2.65      1.32      0.89      0.77
 - the delay lines start at −1 (legs down and back) instead of 0, so the left legs do not hang
   half lifted for the 4.7 s before their first command arrives.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -38,6 +39,7 @@ from pathlib import Path
 from typing import Any
 
 from cpgflow.runtime import Recording, parse_set
+from cpgflow.runtime.commands import add_set
 from cpgflow.runtime.files import write_csv
 from cpgflow.runtime.progress import Progress
 
@@ -48,28 +50,54 @@ from .metrics import GAIT_NAMES, contacts, cycle_ticks, falls, speed
 from .paths import CURRENT
 from .plots import footfall_axes
 
-CSV_COLUMNS = ["period", "gait", "strides", "seconds", "speed_m_s", "forward_m", "sideways_m", "turn_deg",
-               "mean_current_A", "duty_factor", "falls"]
+CSV_COLUMNS = [
+    "period",
+    "gait",
+    "strides",
+    "seconds",
+    "speed_m_s",
+    "forward_m",
+    "sideways_m",
+    "turn_deg",
+    "mean_current_A",
+    "duty_factor",
+    "falls",
+]
 
 
-def run_gait(period: int, seconds: float, warmup: float, world: str = "flat", seed: int = 0,
-             sets: Sequence[tuple[str, Any]] = ()) -> tuple[dict[str, Any], Recording]:
+def run_gait(
+    period: int,
+    seconds: float,
+    warmup: float,
+    world: str = "flat",
+    seed: int = 0,
+    sets: Sequence[tuple[str, Any]] = (),
+) -> tuple[dict[str, Any], Recording]:
     """One forced-period run of ``warmup + seconds``; returns its measures and the recording.
 
     The speed is measured over the whole strides that fit in the last ``seconds`` (a slow wave
     stride takes 6.3 s and the body does not move evenly within it)."""
-    rec = simulate(closed_loop_graph(world=world, period=period, seed=seed, sets=sets), warmup + seconds, seed)
+    rec = simulate(
+        closed_loop_graph(world=world, period=period, seed=seed, sets=sets), warmup + seconds, seed
+    )
     cycle = cycle_ticks(period)
     cycles = ticks_for(rec.dt, seconds) // cycle
     k0 = rec.ticks - cycles * cycle
-    row = {"period": period, "gait": GAIT_NAMES.get(period, ""), "strides": cycles if period >= 2 else 0,
-           **speed(rec, k0 * rec.dt), "mean_current_A": float(rec[CURRENT][k0:, 0].mean()),
-           "duty_factor": float(contacts(rec)[k0:].mean()), "falls": falls(rec)}
+    row = {
+        "period": period,
+        "gait": GAIT_NAMES.get(period, ""),
+        "strides": cycles if period >= 2 else 0,
+        **speed(rec, k0 * rec.dt),
+        "mean_current_A": float(rec[CURRENT][k0:, 0].mean()),
+        "duty_factor": float(contacts(rec)[k0:].mean()),
+        "falls": falls(rec),
+    }
     return row, rec
 
 
-def plot_gaits(rows: Sequence[dict[str, Any]], recs: dict[int, Recording], warmup: float, show: float,
-               path: Path) -> None:
+def plot_gaits(
+    rows: Sequence[dict[str, Any]], recs: dict[int, Recording], warmup: float, show: float, path: Path
+) -> None:
     """One footfall diagram per gait: ``show`` seconds from the end of the warm-up."""
     fig, axes = pyplot().subplots(len(rows), 1, figsize=(8, 1.25 * len(rows) + 0.6), squeeze=False)
     for ax, r in zip(axes[:, 0], rows):
@@ -77,24 +105,35 @@ def plot_gaits(rows: Sequence[dict[str, Any]], recs: dict[int, Recording], warmu
         k0 = ticks_for(rec.dt, warmup)
         k1 = min(rec.ticks, k0 + ticks_for(rec.dt, show))
         footfall_axes(ax, contacts(rec)[k0:k1], rec.time[k0:k1] - rec.time[k0])
-        ax.set_title(f"p = {r['period']} {r['gait']}: {100 * r['speed_m_s']:.1f} cm/s", fontsize=8, loc="left")
+        ax.set_title(
+            f"p = {r['period']} {r['gait']}: {100 * r['speed_m_s']:.1f} cm/s", fontsize=8, loc="left"
+        )
     axes[-1, 0].set_xlabel("t (s)")
     fig.suptitle("footfall diagrams on flat ground (black: stance)", fontsize=9)
     save(fig, path)
 
 
 def _args(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--periods", type=lambda s: [int(v) for v in s.split(",")], default=[1, 4, 5, 6, 8, 9],
-                   help="forced periods (default 1,4,5,6,8,9)")
-    p.add_argument("--seconds", type=float, default=30.0, help="measured simulated seconds per gait (default 30)")
-    p.add_argument("--warmup", type=float, default=8.0,
-                   help="simulated seconds before the measurement: the delay lines fill (τ_L + 2τ = "
-                        "126 ticks) and the CPG locks (default 8)")
+    p.add_argument(
+        "--periods",
+        type=lambda s: [int(v) for v in s.split(",")],
+        default=[1, 4, 5, 6, 8, 9],
+        help="forced periods (default 1,4,5,6,8,9)",
+    )
+    p.add_argument(
+        "--seconds", type=float, default=30.0, help="measured simulated seconds per gait (default 30)"
+    )
+    p.add_argument(
+        "--warmup",
+        type=float,
+        default=8.0,
+        help="simulated seconds before the measurement: the delay lines fill (τ_L + 2τ = "
+        "126 ticks) and the CPG locks (default 8)",
+    )
     p.add_argument("--show", type=float, default=12.0, help="seconds shown per footfall diagram (default 12)")
     p.add_argument("--world", default="flat")
     p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--set", action="append", default=[], metavar="BLOCK.PARAM=VALUE",
-                   help="override a closed-loop graph parameter (repeatable)")
+    add_set(p)  # a closed-loop graph parameter, in every run
 
 
 @experiment("gaits", "forced gaits on flat ground: speeds and footfall diagrams (Fig. 3A)", _args)
@@ -115,8 +154,10 @@ def gaits(args: argparse.Namespace) -> int:
     walking = sorted((r for r in rows if r["period"] > 1), key=lambda r: r["period"])
     falling = all(a["speed_m_s"] > b["speed_m_s"] for a, b in zip(walking, walking[1:]))
     for r in rows:
-        print(f"p = {r['period']} ({r['gait']}): {100 * r['speed_m_s']:.2f} cm/s, forward "
-              f"{100 * r['forward_m']:.1f} cm, turned {r['turn_deg']:+.0f}°, {r['mean_current_A']:.2f} A")
+        print(
+            f"p = {r['period']} ({r['gait']}): {100 * r['speed_m_s']:.2f} cm/s, forward "
+            f"{100 * r['forward_m']:.1f} cm, turned {r['turn_deg']:+.0f}°, {r['mean_current_A']:.2f} A"
+        )
     if not falling:
         print("gaits: WARNING the speeds do not fall with the period")
     print(f"gaits: wrote {out / 'gaits.csv'}, {out / 'gaits.png'} in {time.perf_counter() - start:.1f} s")

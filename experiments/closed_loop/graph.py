@@ -6,6 +6,7 @@ noise seed and ``--set`` overrides; :func:`simulate` runs it for a number of sim
 and releases the robot. The graph's ``dt`` is derived from the robot block's control step
 (``graph.validate().dt``, after a build ``sim.dt``), whatever ``--set`` does to its rates.
 """
+
 from __future__ import annotations
 
 from collections.abc import Sequence
@@ -19,9 +20,15 @@ from . import paths as P
 GRAPH = "amos_wd06_closed_loop.yaml"
 
 
-def closed_loop_graph(world: str | None = None, period: int | None = None, seed: int | None = None,
-                      sets: Sequence[tuple[str, Any]] = (), gui: bool = False,
-                      path: str | Path = GRAPH, paths: Sequence[P.Paths] = P.CLOSED_LOOP) -> Graph:
+def closed_loop_graph(
+    world: str | None = None,
+    period: int | None = None,
+    seed: int | None = None,
+    sets: Sequence[tuple[str, Any]] = (),
+    gui: bool = False,
+    path: str | Path = GRAPH,
+    paths: Sequence[P.Paths] = P.CLOSED_LOOP,
+) -> Graph:
     """The closed-loop graph ``path`` with its world, a forced period (None: the sensors decide),
     the robot's noise seed and parameter overrides. Every path of ``paths`` is resolved first: a
     graph without one is a GraphError naming it with the file and line."""
@@ -56,6 +63,7 @@ def robot_block(graph: Graph):
 def world_of(graph: Graph):
     """The graph's robot's world, loaded from its file."""
     from cpgflow.robots.worlds import resolve
+
     return resolve(param_value(graph, P.WORLD))
 
 
@@ -64,8 +72,9 @@ def ticks_for(dt: float, seconds: float) -> int:
     return max(1, int(round(seconds / dt)))
 
 
-def simulate(graph: Graph, seconds: float, seed: int = 0, probes: Sequence[str] = (),
-             progress: bool | str = False) -> Recording:
+def simulate(
+    graph: Graph, seconds: float, seed: int = 0, probes: Sequence[str] = (), progress: bool | str = False
+) -> Recording:
     """Build ``graph`` (simulator seed ``seed``, ``probes`` recorded besides the graph's own), run
     it for ``seconds`` simulated seconds and release its robot."""
     with graph.build(seed=seed, probes=list(probes) or None) as sim:

@@ -2,6 +2,7 @@
 Fig. 3B parcours, 600 s simulated, about 40 s of wall time), into a run folder: ``recording.npz``,
 ``summary.json``, ``trajectory.png``, ``period.png``, ``footfall.png``.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -33,32 +34,49 @@ def main_job(args: argparse.Namespace, sets: Sequence[tuple[str, Any]] = ()) -> 
     status = "completed"
     with g.build(seed=args.seed) as sim:
         try:
-            rec = sim.run(ticks_for(sim.dt, args.seconds or MAIN_SECONDS),
-                          progress=False if args.quiet else f"{world.name}")
+            rec = sim.run(
+                ticks_for(sim.dt, args.seconds or MAIN_SECONDS),
+                progress=False if args.quiet else f"{world.name}",
+            )
         except BaseException as exc:
-            status = "interrupted" if isinstance(exc, KeyboardInterrupt) else f"failed: {type(exc).__name__}: {exc}"
+            status = (
+                "interrupted"
+                if isinstance(exc, KeyboardInterrupt)
+                else f"failed: {type(exc).__name__}: {exc}"
+            )
             if sim.partial is not None and sim.partial.ticks:
                 write_run(out, sim.partial, world, args, status, time.perf_counter() - start)
-                print(f"run stopped at {sim.t * sim.dt:.1f} s simulated; kept what was recorded in {out}",
-                      file=sys.stderr)
+                print(
+                    f"run stopped at {sim.t * sim.dt:.1f} s simulated; kept what was recorded in {out}",
+                    file=sys.stderr,
+                )
             raise
     summ = write_run(out, rec, world, args, status, time.perf_counter() - start)
     if not args.quiet:
-        print(f"{world.name}: {summ['simulated_s']:.0f} s simulated in {summ['wall_s']:.1f} s "
-              f"({summ['real_time_factor']:.1f}x real time); walked {summ['distance_m']:.2f} m, "
-              f"{summ['falls']} falls -> {out}")
+        print(
+            f"{world.name}: {summ['simulated_s']:.0f} s simulated in {summ['wall_s']:.1f} s "
+            f"({summ['real_time_factor']:.1f}x real time); walked {summ['distance_m']:.2f} m, "
+            f"{summ['falls']} falls -> {out}"
+        )
     return 0
 
 
-def write_run(out: Path, rec: Recording, world, args: argparse.Namespace, status: str,
-              wall: float) -> dict[str, Any]:
+def write_run(
+    out: Path, rec: Recording, world, args: argparse.Namespace, status: str, wall: float
+) -> dict[str, Any]:
     """The run folder of ``rec``: the recording, its summary (with ``status``, the world, the
     seed, the wall time) and the three figures; returns the summary."""
     out.mkdir(parents=True, exist_ok=True)
     rec.save(out / "recording.npz")
-    summ = {"status": status, "world": world.name, "seed": args.seed, **summary(rec),
-            "wall_s": wall, "real_time_factor": rec.ticks * rec.dt / wall if wall > 0 else None,
-            "recording": sorted(rec)}
+    summ = {
+        "status": status,
+        "world": world.name,
+        "seed": args.seed,
+        **summary(rec),
+        "wall_s": wall,
+        "real_time_factor": rec.ticks * rec.dt / wall if wall > 0 else None,
+        "recording": sorted(rec),
+    }
     write_atomic(out / "summary.json", json.dumps(summ, indent=2) + "\n")
     plot_trajectory(rec, world, out / "trajectory.png")
     plot_period(rec, out / "period.png")

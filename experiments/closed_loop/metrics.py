@@ -1,4 +1,5 @@
 """What a closed-loop run did, read from its recording: foot contacts, falls, speed, the summary."""
+
 from __future__ import annotations
 
 import math
@@ -15,8 +16,15 @@ CONTACT_N = 1.0
 #: a fall: the body tilted beyond this (pitch or roll), or the upside-down detector on
 FALL_TILT_DEG = 60.0
 #: the gaits by their period p (0: control off, chaos)
-GAIT_NAMES = {0: "chaos", 1: "resting", 4: "tripod", 5: "tetrapod", 6: "transition",
-              8: "fast wave", 9: "slow wave"}
+GAIT_NAMES = {
+    0: "chaos",
+    1: "resting",
+    4: "tripod",
+    5: "tetrapod",
+    6: "transition",
+    8: "fast wave",
+    9: "slow wave",
+}
 
 
 def cycle_ticks(period: int) -> int:
@@ -47,9 +55,14 @@ def speed(rec: Recording, t_from: float = 0.0, i: int = 0) -> dict[str, float]:
     fwd = d[0] * math.cos(yaw) + d[1] * math.sin(yaw)
     side = -d[0] * math.sin(yaw) + d[1] * math.cos(yaw)
     turn = math.degrees(math.remainder(pose[-1, 3] - yaw, 2 * math.pi))
-    return {"seconds": seconds, "distance_m": float(np.hypot(*d)),
-            "speed_m_s": float(np.hypot(*d) / seconds) if seconds > 0 else 0.0,
-            "forward_m": float(fwd), "sideways_m": float(side), "turn_deg": float(turn)}
+    return {
+        "seconds": seconds,
+        "distance_m": float(np.hypot(*d)),
+        "speed_m_s": float(np.hypot(*d) / seconds) if seconds > 0 else 0.0,
+        "forward_m": float(fwd),
+        "sideways_m": float(side),
+        "turn_deg": float(turn),
+    }
 
 
 def summary(rec: Recording, i: int = 0) -> dict[str, Any]:
@@ -67,10 +80,16 @@ def summary(rec: Recording, i: int = 0) -> dict[str, Any]:
         "forward_x_m": float(pose[-1, 0] - pose[0, 0]),
         "mean_speed_m_s": float(np.hypot(*(pose[-1, :2] - pose[0, :2])) / seconds) if seconds else 0.0,
         "mean_current_A": float(rec[CURRENT][:, i].mean()),
-        "time_in_period_s": {f"{int(q)} ({GAIT_NAMES.get(int(q), 'period ' + str(int(q)))})":
-                             float(c * rec.dt) for q, c in zip(periods, counts)},
+        "time_in_period_s": {
+            f"{int(q)} ({GAIT_NAMES.get(int(q), 'period ' + str(int(q)))})": float(c * rec.dt)
+            for q, c in zip(periods, counts)
+        },
         "period_changes": int(np.count_nonzero(np.diff(p))),
         "falls": falls(rec, i),
-        "final_pose": {"x_m": float(pose[-1, 0]), "y_m": float(pose[-1, 1]), "z_m": float(pose[-1, 2]),
-                       "yaw_deg": float(np.degrees(pose[-1, 3]))},
+        "final_pose": {
+            "x_m": float(pose[-1, 0]),
+            "y_m": float(pose[-1, 1]),
+            "z_m": float(pose[-1, 2]),
+            "yaw_deg": float(np.degrees(pose[-1, 3])),
+        },
     }

@@ -11,6 +11,7 @@ naming the path, the file and line where it breaks and the closest name, before 
 Leg and sensor names come from their one source: ``cpgflow.blocks.motor.LEGS`` and the robot's
 channel names (``cpgflow.robots.channels.CHANNEL_NAMES``).
 """
+
 from __future__ import annotations
 
 from collections.abc import Iterable
@@ -51,49 +52,57 @@ def check(graph, groups: Iterable[Paths]) -> None:
 
 # ----- the robot block (every closed-loop graph) -----------------------------------------------
 ROBOT_BLOCK = "robot"
-POSE = f"{ROBOT_BLOCK}.pose"               # ground truth: base x, y, z, yaw
-FEET = f"{ROBOT_BLOCK}.feet"               # ground truth: the feet R1..L3, x, y, z
-INCLINE = f"{ROBOT_BLOCK}.IM"              # inclinometer: pitch, roll
+POSE = f"{ROBOT_BLOCK}.pose"  # ground truth: base x, y, z, yaw
+FEET = f"{ROBOT_BLOCK}.feet"  # ground truth: the feet R1..L3, x, y, z
+INCLINE = f"{ROBOT_BLOCK}.IM"  # inclinometer: pitch, roll
 UPSIDE_DOWN = f"{ROBOT_BLOCK}.UD"
-CURRENT = f"{ROBOT_BLOCK}.I"               # total motor current, A
+CURRENT = f"{ROBOT_BLOCK}.I"  # total motor current, A
 #: the foot contacts FC1..FC6 of the legs R1..L3, normal force in N
 FC = tuple(f"{ROBOT_BLOCK}.{name}" for name in CHANNEL_NAMES if name.startswith("FC"))
 assert len(FC) == len(LEGS)
 WORLD, SEED, GUI = (f"{ROBOT_BLOCK}.{p}" for p in ("world", "seed", "gui"))
-TARGETS = "actuators.targets"             # the robot's 19 joint targets, rad
+TARGETS = "actuators.targets"  # the robot's 19 joint targets, rad
 
-ROBOT = Paths("ROBOT", ports=(POSE, FEET, INCLINE, UPSIDE_DOWN, CURRENT, *FC, TARGETS), params=(WORLD, SEED, GUI))
+ROBOT = Paths(
+    "ROBOT", ports=(POSE, FEET, INCLINE, UPSIDE_DOWN, CURRENT, *FC, TARGETS), params=(WORLD, SEED, GUI)
+)
 
 # ----- the AMOS-WD06 controller (with the fixed selector or the learning neuron) ---------------
-PERIOD = "controller.gait.p"               # the CPG's target period, 0 = chaos
-MU = "controller.cpg.mu"                   # the control strength
-MOTOR = "controller.reflex.m"              # the 18 motor commands, after the upside-down reflex
-PREDATOR = "controller.pre.predator.y"     # the predator detector, 0/1
+PERIOD = "controller.gait.p"  # the CPG's target period, 0 = chaos
+MU = "controller.cpg.mu"  # the control strength
+MOTOR = "controller.reflex.m"  # the 18 motor commands, after the upside-down reflex
+PREDATOR = "controller.pre.predator.y"  # the predator detector, 0/1
 #: the detector of losing ground contact: on above ``threshold`` feet off (mean), off below ``release``
-LOSING_CONTACT_ON, LOSING_CONTACT_OFF = (f"controller.pre.losing_contact.{p}" for p in ("threshold", "release"))
+LOSING_CONTACT_ON, LOSING_CONTACT_OFF = (
+    f"controller.pre.losing_contact.{p}" for p in ("threshold", "release")
+)
 
-CONTROLLER = Paths("CONTROLLER", ports=(PERIOD, MU, MOTOR, PREDATOR), params=(LOSING_CONTACT_ON, LOSING_CONTACT_OFF))
+CONTROLLER = Paths(
+    "CONTROLLER", ports=(PERIOD, MU, MOTOR, PREDATOR), params=(LOSING_CONTACT_ON, LOSING_CONTACT_OFF)
+)
 
 # ----- the fixed gait selector (amos_wd06_closed_loop.yaml) -----------------------------------
 SELECTOR_BLOCK = "controller.gait.selector"
-FORCE = f"{SELECTOR_BLOCK}.force"          # an int pins the period (open-loop gait runs)
-SELECTOR_PERIODS = f"{SELECTOR_BLOCK}.periods"   # {detector: period}: Table 1 overridden
+FORCE = f"{SELECTOR_BLOCK}.force"  # an int pins the period (open-loop gait runs)
+SELECTOR_PERIODS = f"{SELECTOR_BLOCK}.periods"  # {detector: period}: Table 1 overridden
 
 SELECTOR = Paths("SELECTOR", params=(FORCE, SELECTOR_PERIODS))
 
 # ----- the learning neuron (amos_wd06_learning*_closed_loop.yaml) -----------------------------
 LEARNER_BLOCK = "controller.gait.learner"
 WEIGHTS, V, ERROR = f"{LEARNER_BLOCK}.w", "controller.gait.v", "controller.gait.e"
-GYRO_SENSOR = "controller.gait.s_GR.y"     # the uncorrelated sensor s_g, weight w[1]
+GYRO_SENSOR = "controller.gait.s_GR.y"  # the uncorrelated sensor s_g, weight w[1]
 W0, LEARN, WEIGHTS_FILE = (f"{LEARNER_BLOCK}.{p}" for p in ("w0", "learn", "weights_file"))
-LEARNER_MAP = tuple(f"{LEARNER_BLOCK}.{p}" for p in ("thresholds", "periods"))   # the map v -> p
+LEARNER_MAP = tuple(f"{LEARNER_BLOCK}.{p}" for p in ("thresholds", "periods"))  # the map v -> p
 
-LEARNER = Paths("LEARNER", ports=(WEIGHTS, V, ERROR, GYRO_SENSOR), params=(W0, LEARN, WEIGHTS_FILE, *LEARNER_MAP))
+LEARNER = Paths(
+    "LEARNER", ports=(WEIGHTS, V, ERROR, GYRO_SENSOR), params=(W0, LEARN, WEIGHTS_FILE, *LEARNER_MAP)
+)
 
 # the slope example: the inclinometer learns against the current error
 SLOPE_SENSOR = "controller.gait.s_IM.y"
-CURRENT_RANGE = "controller.gait.current.in_range"   # the current sensor's full scale, A
-DEFAULT_CURRENT = "controller.gait.error.I_d"        # I_d, a fraction of that full scale
+CURRENT_RANGE = "controller.gait.current.in_range"  # the current sensor's full scale, A
+DEFAULT_CURRENT = "controller.gait.error.I_d"  # I_d, a fraction of that full scale
 
 SLOPE_LEARNING = Paths("SLOPE_LEARNING", ports=(SLOPE_SENSOR,), params=(CURRENT_RANGE, DEFAULT_CURRENT))
 

@@ -1,4 +1,5 @@
 """The run folder's figures: the path over the world, the period over time, the footfall diagram."""
+
 from __future__ import annotations
 
 import math
@@ -35,6 +36,7 @@ def draw_world(ax, world) -> None:
             ax.text(x + s.length / 2, t.width / 2 - 0.08, label, ha="center", va="top", fontsize=7)
             x += s.length
         from cpgflow.robots.worlds import heightmap
+
         h, xs, ys = heightmap(t)
         # holes: well below the ground of their column (the terrain varies along x only)
         hole = h < np.median(h, axis=0) - 0.03
@@ -43,8 +45,10 @@ def draw_world(ax, world) -> None:
     for o in world.obstacles:
         c, s = math.cos(math.radians(o.yaw_deg)), math.sin(math.radians(o.yaw_deg))
         hx, hy = o.size[0] / 2, o.size[1] / 2
-        corners = [(o.position[0] + c * u - s * v, o.position[1] + s * u + c * v)
-                   for u, v in ((-hx, -hy), (hx, -hy), (hx, hy), (-hx, hy))]
+        corners = [
+            (o.position[0] + c * u - s * v, o.position[1] + s * u + c * v)
+            for u, v in ((-hx, -hy), (hx, -hy), (hx, hy), (-hx, hy))
+        ]
         ax.add_patch(Polygon(corners, color="#8a6642", zorder=2))
     for lt in world.lights:
         ax.add_patch(Circle(lt.position[:2], 0.06, color="gold", ec="orange", zorder=3))
@@ -69,12 +73,17 @@ def plot_trajectory(rec: Recording, world, path: Path, i: int = 0) -> None:
     for q in colours:
         sel = p == q
         ax.plot(pose[sel, 0], pose[sel, 1], ".", ms=1.5, color=colours[q])
-        handles.append(Line2D([], [], ls="", marker="o", ms=4, color=colours[q],
-                              label=f"p = {q} ({GAIT_NAMES.get(q, '')})"))
+        handles.append(
+            Line2D(
+                [], [], ls="", marker="o", ms=4, color=colours[q], label=f"p = {q} ({GAIT_NAMES.get(q, '')})"
+            )
+        )
     ax.plot(*pose[0, :2], "o", color="black", ms=5)
     ax.plot(*pose[-1, :2], "s", color="black", ms=5)
-    handles += [Line2D([], [], ls="", marker=m, ms=4, color="black", label=n)
-                for m, n in (("o", "start"), ("s", "end"))]
+    handles += [
+        Line2D([], [], ls="", marker=m, ms=4, color="black", label=n)
+        for m, n in (("o", "start"), ("s", "end"))
+    ]
     ax.set_xlim(min(xs) - 0.2, max(xs) + 0.2)
     ax.set_ylim(min(ys) - 0.2, max(ys) + 0.2)
     ax.set_aspect("equal")
@@ -87,8 +96,9 @@ def plot_trajectory(rec: Recording, world, path: Path, i: int = 0) -> None:
 
 def plot_period(rec: Recording, path: Path, i: int = 0) -> None:
     t = rec.time
-    fig, (ax, ax_mu) = pyplot().subplots(2, 1, figsize=(10, 4), sharex=True,
-                                         gridspec_kw={"height_ratios": [2, 1]})
+    fig, (ax, ax_mu) = pyplot().subplots(
+        2, 1, figsize=(10, 4), sharex=True, gridspec_kw={"height_ratios": [2, 1]}
+    )
     ax.step(t, rec[PERIOD][:, i], where="post", color="black", lw=1)
     ax.set_yticks([0, 1, 4, 5, 6, 8, 9], ["0 chaos", "1", "4", "5", "6", "8", "9"])
     ax.set_ylabel("period p")
@@ -102,16 +112,24 @@ def plot_period(rec: Recording, path: Path, i: int = 0) -> None:
 
 def footfall_axes(ax, on: np.ndarray, t: np.ndarray) -> None:
     """Stance as black bars, one row per leg, R1 on top (paper Fig. 3A style)."""
-    ax.imshow(on.T, aspect="auto", cmap="Greys", vmin=0, vmax=1, interpolation="nearest",
-              extent=(t[0], t[-1] + (t[1] - t[0] if len(t) > 1 else 1.0), len(LEGS) - 0.5, -0.5))
+    ax.imshow(
+        on.T,
+        aspect="auto",
+        cmap="Greys",
+        vmin=0,
+        vmax=1,
+        interpolation="nearest",
+        extent=(t[0], t[-1] + (t[1] - t[0] if len(t) > 1 else 1.0), len(LEGS) - 0.5, -0.5),
+    )
     ax.set_yticks(range(len(LEGS)), LEGS)
     ax.tick_params(axis="y", labelsize=7)
 
 
 def plot_footfall(rec: Recording, path: Path, i: int = 0) -> None:
     on, t, p = contacts(rec, i), rec.time, rec[PERIOD][:, i]
-    fig, (ax_p, ax) = pyplot().subplots(2, 1, figsize=(12, 3.2), sharex=True,
-                                        gridspec_kw={"height_ratios": [1, 5]})
+    fig, (ax_p, ax) = pyplot().subplots(
+        2, 1, figsize=(12, 3.2), sharex=True, gridspec_kw={"height_ratios": [1, 5]}
+    )
     ax_p.step(t, p, where="post", color="black", lw=0.8)
     ax_p.set_ylabel("p", fontsize=8)
     ax_p.tick_params(labelsize=7)

@@ -1,5 +1,6 @@
 """Every path the experiments read and set in a closed-loop graph is resolved when the graph is
 loaded: a renamed block fails there, naming the path, the file and the line, before any physics."""
+
 import re
 import shutil
 from pathlib import Path
@@ -35,7 +36,9 @@ def test_a_renamed_robot_block_fails_at_load_naming_each_path_and_the_line(tmp_p
         line = next((x for x in lines if f"'{path}'" in x), None)
         assert line is not None, (path, lines)
         assert located(line, variant) and "has no block 'robot'" in line, line
-        assert line.split(": ", 1)[1].startswith(f"{P.ROBOT.purpose} reads"), line  # where the path is written
+        assert line.split(": ", 1)[1].startswith(f"{P.ROBOT.purpose} reads"), (
+            line
+        )  # where the path is written
 
 
 def test_a_renamed_block_deep_in_the_controller_fails_at_the_subgraph_that_lost_it(tmp_path):
@@ -49,10 +52,10 @@ def test_a_renamed_block_deep_in_the_controller_fails_at_the_subgraph_that_lost_
     with pytest.raises(GraphError) as err:
         closed_loop_graph(path=tmp_path / GRAPH, period=4)
     lines = str(err.value).splitlines()
-    assert len(lines) == len(P.SELECTOR.params), lines         # only the selector's paths broke
+    assert len(lines) == len(P.SELECTOR.params), lines  # only the selector's paths broke
     for path, line in zip(P.SELECTOR.params, lines):
         assert f"'{path}'" in line and "did you mean 'period_selector'" in line, line
-        assert located(line, tmp_path / "amos_wd06.yaml"), line   # graph: gait_selection.yaml
+        assert located(line, tmp_path / "amos_wd06.yaml"), line  # graph: gait_selection.yaml
 
 
 def test_a_learning_path_missing_from_the_base_closed_loop_is_named():

@@ -1,5 +1,6 @@
 """The main job, ``cpgflow run`` without a graph, in real pybullet physics: its run folder, its
 determinism, an interrupted run keeping what it recorded, the README's default run."""
+
 import json
 
 import numpy as np
@@ -47,10 +48,11 @@ def test_same_seed_gives_a_bit_identical_recording(main_runs):
     def arrays(label):
         with np.load(main_runs[label] / "recording.npz") as z:
             return {k: z[k] for k in z.files}
+
     a, b, c = arrays("a"), arrays("b"), arrays("c")
     assert a.keys() == b.keys()
     assert all(a[k].tobytes() == b[k].tobytes() for k in a)
-    assert not np.array_equal(a[P.FC[0]], c[P.FC[0]])   # the seed drives the sensor noise
+    assert not np.array_equal(a[P.FC[0]], c[P.FC[0]])  # the seed drives the sensor noise
 
 
 def test_interrupted_main_job_keeps_what_it_recorded(tmp_path):
@@ -74,4 +76,4 @@ def test_the_main_job_with_its_defaults_crosses_the_parcours(tmp_path, monkeypat
     summary = json.loads((out / "summary.json").read_text())
     assert summary["status"] == "completed" and summary["simulated_s"] == pytest.approx(600, abs=0.04)
     assert summary["falls"] == 0
-    assert summary["forward_x_m"] > 5.0   # past the rough terrain and down the slope
+    assert summary["forward_x_m"] > 5.0  # past the rough terrain and down the slope
