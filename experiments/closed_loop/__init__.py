@@ -15,11 +15,9 @@ from __future__ import annotations
 
 from cpgflow.blocks.motor import LEGS
 
-from ..figures import pyplot as _pyplot
 from .gaits import gaits, run_gait
 from .graph import (
     GRAPH,
-    close_robot,
     closed_loop_graph,
     param_value,
     robot_block,
@@ -47,8 +45,6 @@ __all__ = [
     "MU",
     "PERIOD",
     "POSE",
-    "_pyplot",
-    "close_robot",
     "closed_loop_graph",
     "contacts",
     "cycle_ticks",

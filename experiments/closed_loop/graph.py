@@ -79,8 +79,3 @@ def simulate(
     it for ``seconds`` simulated seconds and release its robot."""
     with graph.build(seed=seed, probes=list(probes) or None) as sim:
         return sim.run(ticks_for(sim.dt, seconds), progress=progress)
-
-
-def close_robot(sim) -> None:
-    """Release the simulator's robot now (kept for callers of the old API: ``sim.close()``)."""
-    sim.close()
