@@ -4,6 +4,7 @@
   finds them all);
 - ``parallel.py``: :func:`run_parallel`, independent runs in worker processes;
 - ``figures.py``: matplotlib without a display, one way to save a figure;
+- ``options.py``: option types the experiments share (lists of numbers);
 - ``closed_loop/``: the closed-loop graph, what a run did, its plots, the main job, the gaits;
 - one module per result: ``fig2``, ``untrapping``, ``learning``, ``scenarios``, ``parcours``,
   ``results`` (the results page).

@@ -22,6 +22,7 @@ from cpgflow.runtime.files import write_csv
 from cpgflow.runtime.progress import Progress
 
 from .figures import pyplot, save
+from .options import float_list, int_list
 from .registry import experiment
 
 X_PROBES = ["cpg.x1", "cpg.x2"]
@@ -105,24 +106,11 @@ def _done(name: str, start: float, files: list[Path]) -> int:
     return 0
 
 
-def _ints(text: str) -> list[int]:
-    """'1-20' or '1,4,5' or '1-5,8' -> list of ints."""
-    out = []
-    for part in text.split(","):
-        lo, _, hi = part.partition("-")
-        out += list(range(int(lo), int(hi) + 1)) if hi else [int(lo)]
-    return out
-
-
-def _floats(text: str) -> list[float]:
-    return [float(v) for v in text.split(",")]
-
-
 # ----- Fig. 2A --------------------------------------------------------------------------------
 def _args_2a(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--periods",
-        type=_ints,
+        type=int_list,
         default=[0, 1, 4, 5, 8, 9],
         help="target periods, 0 = uncontrolled (default 0,1,4,5,8,9)",
     )
@@ -170,7 +158,7 @@ def fig2a(args: argparse.Namespace) -> int:
 def _args_2b(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--targets",
-        type=_ints,
+        type=int_list,
         default=[1, 2, 4, 5, 6, 8, 9, 11, 12, 16, 20, 30],
         help="target periods in order (default 1,2,4,5,6,8,9,11,12,16,20,30)",
     )
@@ -273,10 +261,12 @@ NEG_LOG10_LAMBDAS = [round(1.2 + 0.3 * k, 1) for k in range(18)]  # 1.2, 1.5, ..
 
 
 def _args_2c(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--periods", type=_ints, default=list(range(1, 21)), help="target periods (default 1-20)")
+    p.add_argument(
+        "--periods", type=int_list, default=list(range(1, 21)), help="target periods (default 1-20)"
+    )
     p.add_argument(
         "--lambdas",
-        type=_floats,
+        type=float_list,
         default=NEG_LOG10_LAMBDAS,
         help="values of −log10 λ, comma separated (default 1.2,1.5,…,6.3)",
     )

@@ -19,6 +19,7 @@ from typing import Any
 
 from cpgflow.runtime.files import write_atomic
 
+from .options import int_list
 from .parallel import run_parallel
 from .registry import REGISTRY, experiment
 
@@ -28,7 +29,7 @@ FIGURES = "results"
 def _args(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--seeds",
-        type=lambda s: [int(v) for v in s.split(",")],
+        type=int_list,
         default=[0, 1],
         help="sensor-noise seeds of every scenario (default 0,1); figures show the first",
     )

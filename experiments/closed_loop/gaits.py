@@ -44,6 +44,7 @@ from cpgflow.runtime.files import write_csv
 from cpgflow.runtime.progress import Progress
 
 from ..figures import pyplot, save
+from ..options import int_list
 from ..registry import experiment
 from .graph import closed_loop_graph, simulate, ticks_for
 from .metrics import GAIT_NAMES, contacts, cycle_ticks, falls, speed
@@ -116,7 +117,7 @@ def plot_gaits(
 def _args(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--periods",
-        type=lambda s: [int(v) for v in s.split(",")],
+        type=int_list,
         default=[1, 4, 5, 6, 8, 9],
         help="forced periods (default 1,4,5,6,8,9)",
     )
