@@ -18,7 +18,7 @@ defaults (cm/s)        0.00      6.84      2.65      1.32      0.89      0.77
   contacts read three of six feet off on level floor. FTi is now held at its neutral 10°; a 10°
   window (AMOS II's width) still left 2.7 feet off.
 - a standing robot crept (1.6 mm/s at 50 solver iterations, 5 mm/s at 20): pybullet's friction
-  anchor on the feet stops it (robots/hexapod.py ``Leg.friction_anchor``).
+  anchor on the feet stops it (robots/model.py ``Leg.friction_anchor``).
 - leg servo position gain 0.1 instead of 0.3 (a 40 ms instead of 14 ms time constant): compliant
   legs share the load; the tetrapod walks 40 % faster.
 - 20 solver iterations: the real-time factor goes from 16 (50) to 22 on flat ground, and the
