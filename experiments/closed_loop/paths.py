@@ -71,11 +71,17 @@ ROBOT = Paths(
 PERIOD = "controller.gait.p"  # the CPG's target period, 0 = chaos
 MU = "controller.cpg.mu"  # the control strength
 MOTOR = "controller.reflex.m"  # the 18 motor commands, after the upside-down reflex
-PREDATOR = "controller.pre.predator.y"  # the predator detector, 0/1
+PRE = "controller.pre"  # the preprocessing: Table 1's detectors (preprocessing.yaml)
+
+
+def detector(name: str) -> str:
+    """The flag of the detector ``name`` of preprocessing.yaml, 0/1 (e.g. 'predator')."""
+    return f"{PRE}.{name}.y"
+
+
+PREDATOR = detector("predator")
 #: the detector of losing ground contact: on above ``threshold`` feet off (mean), off below ``release``
-LOSING_CONTACT_ON, LOSING_CONTACT_OFF = (
-    f"controller.pre.losing_contact.{p}" for p in ("threshold", "release")
-)
+LOSING_CONTACT_ON, LOSING_CONTACT_OFF = (f"{PRE}.losing_contact.{p}" for p in ("threshold", "release"))
 
 CONTROLLER = Paths(
     "CONTROLLER", ports=(PERIOD, MU, MOTOR, PREDATOR), params=(LOSING_CONTACT_ON, LOSING_CONTACT_OFF)
