@@ -6,6 +6,7 @@ gains in series, and of a hand-written Python loop of the same maths.
 Targets (issue 2, one core): (a) <= 2 µs/tick, <= 0.4 µs per extra block. Medians of R runs,
 all measured in one process so the ratios are fair on a noisy machine.
 """
+
 from __future__ import annotations
 
 import argparse

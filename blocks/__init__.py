@@ -1,5 +1,6 @@
 """The cpgflow block library, one module per family. Importing it registers every block type
 (each module registers its blocks as it is imported)."""
+
 from .arithmetic import Constant, Gain, Product, Sum
 from .cpg import ChaosCPG, SO2Oscillator
 from .delays import UnitDelay
@@ -22,9 +23,36 @@ from .sources import Replay
 from .vectors import Concat, Norm, Pick
 from .vrn import VRN
 
-__all__ = ["Constant", "Gain", "Sum", "Product", "UnitDelay", "TanhNeuron", "SigmoidNeuron", "Replay",
-           "ChaosCPG", "SO2Oscillator", "Pick", "Norm", "Concat",
-           "SensorScale", "HysteresisNeuron", "LowPassNeuron", "ThresholdDetector",
-           "MinimalRecurrentController", "PeriodSelector", "PostHysteresis", "PostIntegrator", "PSN", "VRN",
-           "Orienting", "MotorNeurons", "DelayLine", "SwingGate", "JointMapping", "UpsideDownReflex",
-           "CurrentError", "LearningNeuron"]
+__all__ = [
+    "Constant",
+    "Gain",
+    "Sum",
+    "Product",
+    "UnitDelay",
+    "TanhNeuron",
+    "SigmoidNeuron",
+    "Replay",
+    "ChaosCPG",
+    "SO2Oscillator",
+    "Pick",
+    "Norm",
+    "Concat",
+    "SensorScale",
+    "HysteresisNeuron",
+    "LowPassNeuron",
+    "ThresholdDetector",
+    "MinimalRecurrentController",
+    "PeriodSelector",
+    "PostHysteresis",
+    "PostIntegrator",
+    "PSN",
+    "VRN",
+    "Orienting",
+    "MotorNeurons",
+    "DelayLine",
+    "SwingGate",
+    "JointMapping",
+    "UpsideDownReflex",
+    "CurrentError",
+    "LearningNeuron",
+]

@@ -1,4 +1,5 @@
 """Memoryless arithmetic: constants, gains, weighted sums, products (all direct feedthrough)."""
+
 from __future__ import annotations
 
 from typing import Literal
@@ -9,8 +10,9 @@ from cpgflow.runtime import Block, In, Out, register
 
 
 class _Shaped(BaseModel):
-    shape: list[int] = Field(default_factory=list,
-                             description="per-instance shape of the signal; [] = scalar")
+    shape: list[int] = Field(
+        default_factory=list, description="per-instance shape of the signal; [] = scalar"
+    )
 
 
 @register
@@ -26,6 +28,7 @@ class Constant(Block):
 
     def configure(self):
         import numpy as np
+
         v = np.full(tuple(self.shape), self.value, dtype=self.dtype)
         self._v = v.item() if not self.shape else v
 

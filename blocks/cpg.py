@@ -1,5 +1,6 @@
 """Central pattern generators: the chaotic two-neuron CPG with adaptive chaos control (spec §1)
 and, as a drop-in periodic alternative, the SO(2) oscillator of AMOS II."""
+
 from __future__ import annotations
 
 import math
@@ -69,12 +70,15 @@ class ChaosCPG(Block):
         w21: float = Field(-6.6, description="weight neuron 1 -> 2 [P]")
         w22: float = Field(0.0, description="weight neuron 2 -> 2 [P]")
         lam: PerInstanceFloat = Field(0.05, description="adaptation rate λ of the control strength μ [P]")
-        x0: Pair | list[Pair] = Field((0.0, 0.0), description="initial state (x1, x2), or one pair "
-                                      "per batch instance [G]")
-        x_reset: Pair | None = Field((0.0, 0.0), description="state set on every change of p, so "
-                                     "each gait comes out the same every time [G]; null keeps the state")
-        lock_tol: float = Field(1e-3, gt=0, description="'locked' when ‖Δ‖₂ < lock_tol at a "
-                                "control tick [D]")
+        x0: Pair | list[Pair] = Field(
+            (0.0, 0.0), description="initial state (x1, x2), or one pair per batch instance [G]"
+        )
+        x_reset: Pair | None = Field(
+            (0.0, 0.0),
+            description="state set on every change of p, so "
+            "each gait comes out the same every time [G]; null keeps the state",
+        )
+        lock_tol: float = Field(1e-3, gt=0, description="'locked' when ‖Δ‖₂ < lock_tol at a control tick [D]")
 
         _arrays = field_validator("x0", mode="before")(_plain)
 
@@ -99,16 +103,15 @@ class ChaosCPG(Block):
     )
 
     def configure(self):
-        self._tol2 = self.lock_tol ** 2
+        self._tol2 = self.lock_tol**2
 
     def update(self, p, x1, x2, r1, r2, mu, n, period, locked):
         m = self.m
         if _any(p != period):
-            x1, x2, r1, r2, mu, n, locked, period = self._on_change(p, period, x1, x2, r1, r2, mu,
-                                                                     n, locked)
+            x1, x2, r1, r2, mu, n, locked, period = self._on_change(p, period, x1, x2, r1, r2, mu, n, locked)
         control = (n == p) & (p > 0)
-        d1, d2 = x1 - r1, x2 - r2                  # Δ = x(now) − x(p ticks earlier)
-        gain = m.where(control, mu, 0.0)           # c = μ·W·Δ on control ticks, 0 otherwise
+        d1, d2 = x1 - r1, x2 - r2  # Δ = x(now) − x(p ticks earlier)
+        gain = m.where(control, mu, 0.0)  # c = μ·W·Δ on control ticks, 0 otherwise
         c1 = gain * (self.w11 * d1 + self.w12 * d2)
         c2 = gain * (self.w21 * d1 + self.w22 * d2)
         y1 = m.sigmoid(self.theta1 + self.w11 * x1 + self.w12 * x2 + c1)
@@ -116,8 +119,17 @@ class ChaosCPG(Block):
         dd = d1 * d1 + d2 * d2
         # only after the control update does μ adapt (the 1 spares a division by p = 0)
         mu = m.where(control, mu + self.lam * dd / m.where(control, p, 1), mu)
-        return (y1, y2, m.where(control, y1, r1), m.where(control, y2, r2), mu,
-                m.where(control, 0, n + 1), period, control, m.where(control, dd < self._tol2, locked))
+        return (
+            y1,
+            y2,
+            m.where(control, y1, r1),
+            m.where(control, y2, r2),
+            mu,
+            m.where(control, 0, n + 1),
+            period,
+            control,
+            m.where(control, dd < self._tol2, locked),
+        )
 
     def _on_change(self, p, period, x1, x2, r1, r2, mu, n, locked):
         """Spec §1, on every change of p: μ ← −1, n ← 0, state ← x_reset."""
@@ -127,8 +139,16 @@ class ChaosCPG(Block):
             x1 = m.where(changed, self.x_reset[0], x1)
             x2 = m.where(changed, self.x_reset[1], x2)
         # p + 0 is a copy: in batched mode p may be a view of a buffer the caller refills
-        return (x1, x2, m.where(changed, x1, r1), m.where(changed, x2, r2), m.where(changed, -1.0, mu),
-                m.where(changed, 0, n), m.where(changed, False, locked), p + 0)
+        return (
+            x1,
+            x2,
+            m.where(changed, x1, r1),
+            m.where(changed, x2, r2),
+            m.where(changed, -1.0, mu),
+            m.where(changed, 0, n),
+            m.where(changed, False, locked),
+            p + 0,
+        )
 
 
 @register
@@ -147,8 +167,10 @@ class SO2Oscillator(Block):
     class Params(BaseModel):
         alpha: float = Field(1.01, gt=0, description="gain α; > 1 for a stable oscillation")
         phi: float = Field(0.1 * math.pi, gt=0, lt=math.pi, description="rotation angle φ per tick (rad)")
-        x0: Pair | list[Pair] = Field((0.2, 0.2), description="initial state (x1, x2), or one pair "
-                                      "per batch instance; (0, 0) is a fixed point")
+        x0: Pair | list[Pair] = Field(
+            (0.2, 0.2),
+            description="initial state (x1, x2), or one pair per batch instance; (0, 0) is a fixed point",
+        )
 
         _arrays = field_validator("x0", mode="before")(_plain)
 

@@ -1,4 +1,5 @@
 """Delays: the model of "output from state" (after Drake's DiscreteTimeDelay)."""
+
 from __future__ import annotations
 
 from pydantic import BaseModel, Field

@@ -5,6 +5,7 @@ simulator) and persist in a small YAML file::
 
     weights: {IM: 0.8131, GR: -0.0042}
 """
+
 from __future__ import annotations
 
 import re
@@ -34,20 +35,25 @@ class CurrentError(Block):
     kind = "neuron"
 
     class Params(BaseModel):
-        I_d: float = Field(description="default current: the mean total motor current of the tripod gait "
-                           "on flat terrain, measured on the robot model (no default: measure it)")
-        window: int = Field(540, ge=1, description="averaging window in ticks: 20 s [P] = 540 ticks at "
-                            "dt = 0.037 s")
+        I_d: float = Field(
+            description="default current: the mean total motor current of the tripod gait "
+            "on flat terrain, measured on the robot model (no default: measure it)"
+        )
+        window: int = Field(
+            540, ge=1, description="averaging window in ticks: 20 s [P] = 540 ticks at dt = 0.037 s"
+        )
         theta: float = Field(0.01, ge=0.0, description="dead zone Θ: |e| below it counts as no error [P]")
 
     inputs = (In("I", doc="actual total motor current I_a"),)
     outputs = (Out("e", state="e", doc="thresholded mean current error"),)
 
     def state_vars(self):
-        return (State("e"),
-                State("excess", shape=(self.window,), doc="I_a − I_d of the last `window` ticks"),
-                State("k", 0, "int64", doc="write position in `excess`"),
-                State("seen", 0, "int64", doc="samples in the window so far (at most `window`)"))
+        return (
+            State("e"),
+            State("excess", shape=(self.window,), doc="I_a − I_d of the last `window` ticks"),
+            State("k", 0, "int64", doc="write position in `excess`"),
+            State("seen", 0, "int64", doc="samples in the window so far (at most `window`)"),
+        )
 
     def update(self, I, excess, k, seen):  # noqa: E741  (the paper's name of the current sensor)
         excess[..., ring_slot(k)] = I - self.I_d
@@ -82,27 +88,40 @@ class LearningNeuron(Block):
     class Params(BaseModel):
         sensors: list[str] = Field(min_length=1, description="names of the sensor inputs (e.g. [IM, GR])")
         alpha: float = Field(0.001, ge=0.0, description="learning rate α ≪ 1 (per tick)")
-        thresholds: list[float] = Field([0.2, 0.4, 0.6, 0.8], description="increasing levels of v at which "
-                                        "the next period is selected [D]")
-        periods: list[int] = Field([4, 5, 6, 8, 9], description="the period below the first threshold, "
-                                   "then one above each threshold (one more than thresholds); default "
-                                   "the walking gaits [P], fastest first [D]")
+        thresholds: list[float] = Field(
+            [0.2, 0.4, 0.6, 0.8],
+            description="increasing levels of v at which the next period is selected [D]",
+        )
+        periods: list[int] = Field(
+            [4, 5, 6, 8, 9],
+            description="the period below the first threshold, "
+            "then one above each threshold (one more than thresholds); default "
+            "the walking gaits [P], fastest first [D]",
+        )
         w0: list[float] | None = Field(None, description="initial weights, one per sensor (default 0)")
-        weights_file: str | None = Field(None, description="YAML weight file to start from (relative to the "
-                                         "working directory); sensors it does not name start from w0")
+        weights_file: str | None = Field(
+            None,
+            description="YAML weight file to start from (relative to the "
+            "working directory); sensors it does not name start from w0",
+        )
         learn: bool = Field(True, description="false freezes the weights (replay a learned map)")
-        eligibility: int = Field(0, ge=0, description="0: the paper's rule dω_i = α·e·s_i. N > 0: a weight "
-                                 "learns from its sensor's minimum over the last N ticks instead, so that an "
-                                 "averaged error is credited only to a sensor that was on throughout the "
-                                 "average (set N to the error's window) [D]")
+        eligibility: int = Field(
+            0,
+            ge=0,
+            description="0: the paper's rule dω_i = α·e·s_i. N > 0: a weight "
+            "learns from its sensor's minimum over the last N ticks instead, so that an "
+            "averaged error is credited only to a sensor that was on throughout the "
+            "average (set N to the error's window) [D]",
+        )
 
         @field_validator("sensors")
         @classmethod
         def _names(cls, v):
             for name in v:
                 if not re.match(r"^[A-Za-z_][A-Za-z0-9_]*$", name) or name in _RESERVED_INPUTS:
-                    raise ValueError(f"sensor name {name!r} must be an identifier other than "
-                                     f"{sorted(_RESERVED_INPUTS)}")
+                    raise ValueError(
+                        f"sensor name {name!r} must be an identifier other than {sorted(_RESERVED_INPUTS)}"
+                    )
             if len(set(v)) != len(v):
                 raise ValueError(f"sensors lists a name twice: {v}")
             return v
@@ -110,8 +129,10 @@ class LearningNeuron(Block):
         @model_validator(mode="after")
         def _map(self):
             if len(self.periods) != len(self.thresholds) + 1:
-                raise ValueError(f"{len(self.thresholds)} thresholds need {len(self.thresholds) + 1} "
-                                 f"periods, got {len(self.periods)}")
+                raise ValueError(
+                    f"{len(self.thresholds)} thresholds need {len(self.thresholds) + 1} "
+                    f"periods, got {len(self.periods)}"
+                )
             if any(b <= a for a, b in zip(self.thresholds, self.thresholds[1:])):
                 raise ValueError(f"thresholds must increase: {self.thresholds}")
             if self.w0 is not None and len(self.w0) != len(self.sensors):
@@ -126,29 +147,39 @@ class LearningNeuron(Block):
             stored = load_weights(self.weights_file)
             unknown = sorted(set(stored) - set(self.sensors))
             if unknown:
-                raise ParameterError(f"LearningNeuron: weight file '{self.weights_file}' has weights for "
-                                     f"{unknown}, which are not among sensors {self.sensors}")
+                raise ParameterError(
+                    f"LearningNeuron: weight file '{self.weights_file}' has weights for "
+                    f"{unknown}, which are not among sensors {self.sensors}"
+                )
             w = np.array([stored.get(name, w[i]) for i, name in enumerate(self.sensors)])
         self._w_init = w
 
     def input_ports(self):
-        return (tuple(In(name, doc=f"preprocessed sensor {name}") for name in self.sensors)
-                + (In("e", doc="current error (CurrentError.e)"),))
+        return tuple(In(name, doc=f"preprocessed sensor {name}") for name in self.sensors) + (
+            In("e", doc="current error (CurrentError.e)"),
+        )
 
     def output_ports(self):
         n = len(self.sensors)
-        return (Out("v", state="v", doc="learning neuron activity Σ ω_k s_k"),
-                Out("p", "int64", state="p", doc="selected period"),
-                Out("w", shape=(n,), state="w", doc=f"synaptic weights ω of {', '.join(self.sensors)}"))
+        return (
+            Out("v", state="v", doc="learning neuron activity Σ ω_k s_k"),
+            Out("p", "int64", state="p", doc="selected period"),
+            Out("w", shape=(n,), state="w", doc=f"synaptic weights ω of {', '.join(self.sensors)}"),
+        )
 
     def state_vars(self):
         n = len(self.sensors)
-        return (State("v"),
-                State("p", lambda b: b.period(0.0), "int64"),
-                State("w", lambda b: b._w_init, shape=(n,)),
-                State("recent", shape=(max(self.eligibility, 1), n),
-                      doc="the sensors of the last `eligibility` ticks (unused when it is 0)"),
-                State("k", 0, "int64", doc="write position in `recent`"))
+        return (
+            State("v"),
+            State("p", lambda b: b.period(0.0), "int64"),
+            State("w", lambda b: b._w_init, shape=(n,)),
+            State(
+                "recent",
+                shape=(max(self.eligibility, 1), n),
+                doc="the sensors of the last `eligibility` ticks (unused when it is 0)",
+            ),
+            State("k", 0, "int64", doc="write position in `recent`"),
+        )
 
     def period(self, v):
         """The fixed monotone map v -> p."""

@@ -5,6 +5,7 @@ Motor commands travel as one (18,) array, legs R1, R2, R3, L1, L2, L3 (front, mi
 the right side, then the left) and per leg the joints TC, CTr, FTi: index 3·leg + joint, the
 order the robot model uses for its 18 joint targets.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -38,21 +39,24 @@ class MotorNeurons(Block):
     """
 
     kind = "neuron"
-    inputs = (In("n10", range=(-1.0, 1.0), doc="PSN n10 (FTi path)"),
-              In("n11", range=(-1.0, 1.0), doc="PSN n11 (CTr path)"),
-              In("vrn_L", range=(-1.0, 1.0), doc="left VRN output"),
-              In("vrn_R", range=(-1.0, 1.0), doc="right VRN output"))
-    outputs = (Out("TC_L", state="TC_L", range=(-1.0, 1.0), doc="TC command, left side"),
-               Out("TC_R", state="TC_R", range=(-1.0, 1.0), doc="TC command, right side"),
-               Out("CTr", state="CTr", range=(-1.0, 1.0), doc="CTr command, every leg"),
-               Out("FTi_middle", state="FTi_middle", range=(-1.0, 1.0), doc="FTi command, middle legs"),
-               Out("FTi_outer", state="FTi_outer", range=(-1.0, 1.0), doc="FTi command, front and hind legs"))
+    inputs = (
+        In("n10", range=(-1.0, 1.0), doc="PSN n10 (FTi path)"),
+        In("n11", range=(-1.0, 1.0), doc="PSN n11 (CTr path)"),
+        In("vrn_L", range=(-1.0, 1.0), doc="left VRN output"),
+        In("vrn_R", range=(-1.0, 1.0), doc="right VRN output"),
+    )
+    outputs = (
+        Out("TC_L", state="TC_L", range=(-1.0, 1.0), doc="TC command, left side"),
+        Out("TC_R", state="TC_R", range=(-1.0, 1.0), doc="TC command, right side"),
+        Out("CTr", state="CTr", range=(-1.0, 1.0), doc="CTr command, every leg"),
+        Out("FTi_middle", state="FTi_middle", range=(-1.0, 1.0), doc="FTi command, middle legs"),
+        Out("FTi_outer", state="FTi_outer", range=(-1.0, 1.0), doc="FTi command, front and hind legs"),
+    )
     states = tuple(State(p.name) for p in outputs)
 
     def update(self, n10, n11, vrn_L, vrn_R):
         t = self.m.tanh
-        return (t(-2.5 * vrn_L), t(-2.5 * vrn_R), t(5.0 * n11 - 0.5),
-                t(5.0 * n10 - 0.5), t(-5.0 * n11 - 0.5))
+        return (t(-2.5 * vrn_L), t(-2.5 * vrn_R), t(5.0 * n11 - 0.5), t(5.0 * n10 - 0.5), t(-5.0 * n11 - 0.5))
 
 
 def ring_slot(k) -> int:
@@ -80,8 +84,11 @@ class DelayLine(Block):
     class Params(BaseModel):
         tau: int = Field(18, ge=0, description="delay between neighbouring legs of a side, ticks [G]")
         tau_L: int = Field(90, ge=0, description="extra delay of the left side, ticks [G]")
-        initial: float = Field(0.0, description="buffer content before the first input (what the "
-                               "delayed legs read during the first τ_L + 2τ ticks) [D]")
+        initial: float = Field(
+            0.0,
+            description="buffer content before the first input (what the "
+            "delayed legs read during the first τ_L + 2τ ticks) [D]",
+        )
 
     inputs = tuple(In(p.name, range=(-1.0, 1.0), doc=p.doc) for p in MotorNeurons.outputs)
     outputs = (Out("m", shape=(18,), range=(-1.0, 1.0), doc="motor commands, legs R1..L3 × TC, CTr, FTi"),)
@@ -91,22 +98,26 @@ class DelayLine(Block):
         self._delay = np.array([2 * tau, tau, 0, tau_L + 2 * tau, tau_L + tau, tau_L])
         self._now = self._delay == 0
         self._len = max(int(self._delay.max()), 1)
-        self._tc_col = np.array([0, 0, 0, 1, 1, 1])   # buffer columns: TC_R, TC_L
+        self._tc_col = np.array([0, 0, 0, 1, 1, 1])  # buffer columns: TC_R, TC_L
         self._ctr_col = np.zeros(6, dtype=int)
         self._fti_col = np.array([1, 0, 1, 1, 0, 1])  # buffer columns: FTi_middle, FTi_outer
 
     def state_vars(self):
         n = self._len
-        return (State("tc", "initial", shape=(n, 2), doc="TC_R, TC_L of the last τ_L + 2τ ticks"),
-                State("ctr", "initial", shape=(n, 1), doc="CTr of the last τ_L + 2τ ticks"),
-                State("fti", "initial", shape=(n, 2), doc="FTi_middle, FTi_outer of the last τ_L + 2τ ticks"),
-                State("k", 0, "int64", doc="write position (holds the oldest sample)"))
+        return (
+            State("tc", "initial", shape=(n, 2), doc="TC_R, TC_L of the last τ_L + 2τ ticks"),
+            State("ctr", "initial", shape=(n, 1), doc="CTr of the last τ_L + 2τ ticks"),
+            State("fti", "initial", shape=(n, 2), doc="FTi_middle, FTi_outer of the last τ_L + 2τ ticks"),
+            State("k", 0, "int64", doc="write position (holds the oldest sample)"),
+        )
 
     def output(self, TC_L, TC_R, CTr, FTi_middle, FTi_outer, tc, ctr, fti, k):
         rows = (ring_slot(k) - self._delay) % self._len
-        return commands(self._tap(tc, [TC_R, TC_L], rows, self._tc_col),
-                        self._tap(ctr, [CTr], rows, self._ctr_col),
-                        self._tap(fti, [FTi_middle, FTi_outer], rows, self._fti_col))
+        return commands(
+            self._tap(tc, [TC_R, TC_L], rows, self._tc_col),
+            self._tap(ctr, [CTr], rows, self._ctr_col),
+            self._tap(fti, [FTi_middle, FTi_outer], rows, self._fti_col),
+        )
 
     def _tap(self, buf, now, rows, cols):
         return self.m.where(self._now, self.m.stack(now)[..., cols], buf[..., rows, cols])
@@ -166,8 +177,10 @@ class JointMapping(Block):
         backbone: float = Field(0.0, description="the held backbone joint angle [deg]")
 
     inputs = (In("m", shape=(18,), range=(-1.0, 1.0), doc="motor commands, legs R1..L3 × TC, CTr, FTi"),)
-    outputs = (Out("q", shape=(18,), unit="rad", doc="joint targets, legs R1..L3 × TC, CTr, FTi"),
-               Out("backbone", unit="rad", doc="backbone joint target (held)"))
+    outputs = (
+        Out("q", shape=(18,), unit="rad", doc="joint targets, legs R1..L3 × TC, CTr, FTi"),
+        Out("backbone", unit="rad", doc="backbone joint target (held)"),
+    )
 
     def configure(self):
         tc = {"1": self.tc_front, "2": self.tc_middle, "3": self.tc_hind}

@@ -1,5 +1,6 @@
 """Discrete-time neurons with the published two-phase update: output(t) = state(t),
 state(t+1) = f(w·x(t) + b). No direct feedthrough, so a neuron breaks any feedback loop."""
+
 from __future__ import annotations
 
 from pydantic import BaseModel, Field

@@ -1,5 +1,6 @@
 """The orienting unit (spec §0 signal flow, §4 steering inputs, §6 preprocessed IR and LDR signals,
 [D]): the front obstacle and light detections as the two VRNs' steering inputs."""
+
 from __future__ import annotations
 
 from typing import Literal
@@ -28,18 +29,27 @@ class Orienting(Block):
     """
 
     class Params(BaseModel):
-        w_ir: float = Field(1.0, ge=0.0, description="gain of an obstacle detection [D] (1: a full "
-                            "detection reverses the opposite side)")
+        w_ir: float = Field(
+            1.0,
+            ge=0.0,
+            description="gain of an obstacle detection [D] (1: a full detection reverses the opposite side)",
+        )
         w_ldr: float = Field(1.0, ge=0.0, description="gain of the left-right light difference")
-        ir_sides: list[Literal["L", "R"]] = Field(["L", "R", "L", "R"], min_length=4, max_length=4,
-                                                  description="body side of IR1..IR4 [D] (AMOS-WD06: IR1, "
-                                                  "IR3 left; IR2, IR4 right)")
+        ir_sides: list[Literal["L", "R"]] = Field(
+            ["L", "R", "L", "R"],
+            min_length=4,
+            max_length=4,
+            description="body side of IR1..IR4 [D] (AMOS-WD06: IR1, IR3 left; IR2, IR4 right)",
+        )
 
-    inputs = (tuple(In(f"IR{i}", default=0.0, doc="front IR detection, ≤ 0 = none") for i in range(1, 5))
-              + (In("LDR1", default=0.0, doc="front-left light detection, ≤ 0 = none"),
-                 In("LDR2", default=0.0, doc="front-right light detection, ≤ 0 = none")))
-    outputs = (Out("u_L", range=(-1.0, 1.0), doc="steering input of the left VRN"),
-               Out("u_R", range=(-1.0, 1.0), doc="steering input of the right VRN"))
+    inputs = tuple(In(f"IR{i}", default=0.0, doc="front IR detection, ≤ 0 = none") for i in range(1, 5)) + (
+        In("LDR1", default=0.0, doc="front-left light detection, ≤ 0 = none"),
+        In("LDR2", default=0.0, doc="front-right light detection, ≤ 0 = none"),
+    )
+    outputs = (
+        Out("u_L", range=(-1.0, 1.0), doc="steering input of the left VRN"),
+        Out("u_R", range=(-1.0, 1.0), doc="steering input of the right VRN"),
+    )
 
     def configure(self):
         self._left = [i for i, side in enumerate(self.ir_sides) if side == "L"]

@@ -6,6 +6,7 @@ of a period-p orbit one by one: a hysteresis neuron flips once per p samples, an
 integrator rises over the N ticks after an upward flip and falls over the (p − 1)·N ticks after
 a downward one. Output 2 rises one sample after output 1, so it lags by N ticks.
 """
+
 from __future__ import annotations
 
 from pydantic import BaseModel, Field
@@ -16,8 +17,12 @@ _P = In("p", "int64", doc="target period of the CPG (0 = chaos)")
 
 
 class _Params(BaseModel):
-    p_chaos: int = Field(4, ge=2, description="stands in for p while p = 0 (chaos): the chaotic CPG is "
-                         "sampled as if p were p_chaos, giving irregular ramps of gait-like speed [D]")
+    p_chaos: int = Field(
+        4,
+        ge=2,
+        description="stands in for p while p = 0 (chaos): the chaotic CPG is "
+        "sampled as if p were p_chaos, giving irregular ramps of gait-like speed [D]",
+    )
 
 
 def effective_period(p, p_chaos):
@@ -41,14 +46,21 @@ class PostHysteresis(Block):
     kind = "neuron"
 
     Params = _Params
-    inputs = (In("x1", range=(0.0, 1.0), doc="CPG state x1"),
-              In("x2", range=(0.0, 1.0), doc="CPG state x2"),
-              _P)
-    outputs = (Out("a1", state="a1", range=(-1.0, 1.0), doc="hysteresis neuron 1"),
-               Out("a2", state="a2", range=(-1.0, 1.0), doc="hysteresis neuron 2"))
-    states = (State("a1"), State("a2"),
-              State("counter", 0, "int64", doc="ticks since the last change of p, mod 2p + 1"),
-              State("p_last", -1, "int64", doc="p of the previous tick (-1: none yet)"))
+    inputs = (
+        In("x1", range=(0.0, 1.0), doc="CPG state x1"),
+        In("x2", range=(0.0, 1.0), doc="CPG state x2"),
+        _P,
+    )
+    outputs = (
+        Out("a1", state="a1", range=(-1.0, 1.0), doc="hysteresis neuron 1"),
+        Out("a2", state="a2", range=(-1.0, 1.0), doc="hysteresis neuron 2"),
+    )
+    states = (
+        State("a1"),
+        State("a2"),
+        State("counter", 0, "int64", doc="ticks since the last change of p, mod 2p + 1"),
+        State("p_last", -1, "int64", doc="p of the previous tick (-1: none yet)"),
+    )
 
     def update(self, x1, x2, p, a1, a2, counter, p_last):
         n = 2 * effective_period(p, self.p_chaos) + 1
@@ -79,21 +91,33 @@ class PostIntegrator(Block):
     kind = "neuron"
 
     Params = _Params
-    inputs = (In("a1", range=(-1.0, 1.0), doc="hysteresis neuron 1"),
-              In("a2", range=(-1.0, 1.0), doc="hysteresis neuron 2"),
-              _P)
-    outputs = (Out("o1", state="o1", range=(-1.0, 1.0), doc="sawtooth 1 (ι = +1)"),
-               Out("o2", state="o2", range=(-1.0, 1.0), doc="sawtooth 2 (ι = −1), lags o1 by 2p + 1 ticks"))
-    states = (State("o1"), State("o2"),
-              State("a1_last", doc="a1 one tick ago"), State("a2_last", doc="a2 one tick ago"))
+    inputs = (
+        In("a1", range=(-1.0, 1.0), doc="hysteresis neuron 1"),
+        In("a2", range=(-1.0, 1.0), doc="hysteresis neuron 2"),
+        _P,
+    )
+    outputs = (
+        Out("o1", state="o1", range=(-1.0, 1.0), doc="sawtooth 1 (ι = +1)"),
+        Out("o2", state="o2", range=(-1.0, 1.0), doc="sawtooth 2 (ι = −1), lags o1 by 2p + 1 ticks"),
+    )
+    states = (
+        State("o1"),
+        State("o2"),
+        State("a1_last", doc="a1 one tick ago"),
+        State("a2_last", doc="a2 one tick ago"),
+    )
 
     def update(self, a1, a2, p, o1, o2, a1_last, a2_last):
         pe = effective_period(p, self.p_chaos)
         n = 2 * pe + 1
         s_up = 2.0 / n
         s_down = -2.0 / (self.m.maximum(pe - 1, 1) * n)
-        return (self._integrate(1.0, a1, a1_last, o1, s_up, s_down),
-                self._integrate(-1.0, a2, a2_last, o2, s_up, s_down), a1, a2)
+        return (
+            self._integrate(1.0, a1, a1_last, o1, s_up, s_down),
+            self._integrate(-1.0, a2, a2_last, o2, s_up, s_down),
+            a1,
+            a2,
+        )
 
     def _integrate(self, iota, a, a_last, o, s_up, s_down):
         w = self.m.where

@@ -4,6 +4,7 @@ threshold detectors and the minimal recurrent controller pair for IR and LDR sig
 The templates are the group's [G]; every threshold and time constant is a parameter [D] that the
 graph file documents per sensor. Neurons keep the two-phase update: output(t) = state(t).
 """
+
 from __future__ import annotations
 
 from typing import Literal
@@ -23,10 +24,12 @@ class SensorScale(Block):
     """
 
     class Params(BaseModel):
-        in_range: tuple[float, float] = Field((0.0, 1.0), description="raw values [lo, hi] that map to "
-                                              "out_range (lo > hi inverts the sensor)")
-        out_range: tuple[float, float] = Field((0.0, 1.0), description="neuron range [lo, hi], "
-                                               "e.g. [-1, 1] for s = 2x − 1")
+        in_range: tuple[float, float] = Field(
+            (0.0, 1.0), description="raw values [lo, hi] that map to out_range (lo > hi inverts the sensor)"
+        )
+        out_range: tuple[float, float] = Field(
+            (0.0, 1.0), description="neuron range [lo, hi], e.g. [-1, 1] for s = 2x − 1"
+        )
 
         @model_validator(mode="after")
         def _nonempty(self):
@@ -84,9 +87,13 @@ class LowPassNeuron(Block):
     kind = "neuron"
 
     class Params(BaseModel):
-        w_self: float = Field(0.9, ge=0.0, lt=1.0,
-                              description="self weight; time constant 1/(1 − w_self) ticks (0.9: 10 ticks, "
-                              "smooths the pitching of a stride [D])")
+        w_self: float = Field(
+            0.9,
+            ge=0.0,
+            lt=1.0,
+            description="self weight; time constant 1/(1 − w_self) ticks (0.9: 10 ticks, "
+            "smooths the pitching of a stride [D])",
+        )
         rectify: bool = Field(False, description="low-pass |x| (an envelope) instead of x")
         y0: float = Field(0.0, description="initial activity")
 
@@ -117,10 +124,14 @@ class ThresholdDetector(Block):
 
     class Params(BaseModel):
         threshold: float = Field(0.5, description="switch-on level (0.5: the middle of a 0/1 signal [D])")
-        release: float | None = Field(None, description="switch-off level, on the inactive side of "
-                                      "threshold; default = threshold (no hysteresis)")
-        direction: Literal["above", "below"] = Field("above",
-                                                     description="detect x above or below the levels")
+        release: float | None = Field(
+            None,
+            description="switch-off level, on the inactive side of "
+            "threshold; default = threshold (no hysteresis)",
+        )
+        direction: Literal["above", "below"] = Field(
+            "above", description="detect x above or below the levels"
+        )
         as_bool: bool = Field(False, description="output bool instead of 1.0/0.0")
         initial: bool = Field(False, description="state at tick 0")
 
@@ -128,8 +139,10 @@ class ThresholdDetector(Block):
         def _order(self):
             release = self.threshold if self.release is None else self.release
             if (release - self.threshold) * (1 if self.direction == "above" else -1) > 0:
-                raise ValueError(f"release = {release} must lie on the inactive side of threshold = "
-                                 f"{self.threshold} (direction '{self.direction}')")
+                raise ValueError(
+                    f"release = {release} must lie on the inactive side of threshold = "
+                    f"{self.threshold} (direction '{self.direction}')"
+                )
             return self
 
     inputs = (In("x", doc="signal to watch"),)
@@ -178,13 +191,19 @@ class MinimalRecurrentController(Block):
         w_cross: float = Field(-3.5, description="cross-connection between the two neurons")
         y0: float = Field(-1.0, description="initial activity of both neurons (−1 = nothing sensed)")
 
-    inputs = (In("x_L", range=(-1.0, 1.0), doc="left sensor, scaled to [−1, 1]"),
-              In("x_R", range=(-1.0, 1.0), doc="right sensor, scaled to [−1, 1]"))
-    outputs = (Out("y_L", state="y_L", range=(-1.0, 1.0), doc="left detection"),
-               Out("y_R", state="y_R", range=(-1.0, 1.0), doc="right detection"))
+    inputs = (
+        In("x_L", range=(-1.0, 1.0), doc="left sensor, scaled to [−1, 1]"),
+        In("x_R", range=(-1.0, 1.0), doc="right sensor, scaled to [−1, 1]"),
+    )
+    outputs = (
+        Out("y_L", state="y_L", range=(-1.0, 1.0), doc="left detection"),
+        Out("y_R", state="y_R", range=(-1.0, 1.0), doc="right detection"),
+    )
     states = (State("y_L", init="y0"), State("y_R", init="y0"))
 
     def update(self, x_L, x_R, y_L, y_R):
         t = self.m.tanh
-        return (t(self.g * x_L + self.w_self * y_L + self.w_cross * y_R),
-                t(self.g * x_R + self.w_self * y_R + self.w_cross * y_L))
+        return (
+            t(self.g * x_L + self.w_self * y_L + self.w_cross * y_R),
+            t(self.g * x_R + self.w_self * y_R + self.w_cross * y_L),
+        )

@@ -1,5 +1,6 @@
 """The phase switching network (spec §3, [G]): 12 tanh neurons that route the two post-processed
 CPG signals to the FTi and CTr paths, crossed over when the switch is on (sideways walking)."""
+
 from __future__ import annotations
 
 from cpgflow.runtime import Block, In, Out, State, register
@@ -24,17 +25,30 @@ class PSN(Block):
     """
 
     kind = "neuron"
-    inputs = (In("c_A", range=(-1.0, 1.0), doc="post-processed CPG signal A (published: post1)"),
-              In("c_B", range=(-1.0, 1.0), doc="post-processed CPG signal B (published: post2)"),
-              In("s", default=0.0, range=(0.0, 1.0), doc="switch: 0 = normal, 1 = swapped (sideways)"))
-    outputs = (Out("n10", state="n10", range=(-1.0, 1.0), doc="FTi path"),
-               Out("n11", state="n11", range=(-1.0, 1.0), doc="CTr path and VRN input"))
+    inputs = (
+        In("c_A", range=(-1.0, 1.0), doc="post-processed CPG signal A (published: post1)"),
+        In("c_B", range=(-1.0, 1.0), doc="post-processed CPG signal B (published: post2)"),
+        In("s", default=0.0, range=(0.0, 1.0), doc="switch: 0 = normal, 1 = swapped (sideways)"),
+    )
+    outputs = (
+        Out("n10", state="n10", range=(-1.0, 1.0), doc="FTi path"),
+        Out("n11", state="n11", range=(-1.0, 1.0), doc="CTr path and VRN input"),
+    )
     states = tuple(State(f"n{i}") for i in range(12))
 
     def update(self, c_A, c_B, s, n0, n1, n2, n3, n4, n5, n6, n7, n8, n9):
         t = self.m.tanh
-        return (t(-s + 1.0), t(s),
-                t(0.5 * c_A - 5.0 * n0), t(0.5 * c_B - 5.0 * n1),
-                t(0.5 * c_B - 5.0 * n0), t(0.5 * c_A - 5.0 * n1),
-                t(0.5 * n2 + 0.5), t(0.5 * n3 + 0.5), t(0.5 * n4 + 0.5), t(0.5 * n5 + 0.5),
-                t(3.0 * (n6 + n7) - 1.35), t(3.0 * (n8 + n9) - 1.35))
+        return (
+            t(-s + 1.0),
+            t(s),
+            t(0.5 * c_A - 5.0 * n0),
+            t(0.5 * c_B - 5.0 * n1),
+            t(0.5 * c_B - 5.0 * n0),
+            t(0.5 * c_A - 5.0 * n1),
+            t(0.5 * n2 + 0.5),
+            t(0.5 * n3 + 0.5),
+            t(0.5 * n4 + 0.5),
+            t(0.5 * n5 + 0.5),
+            t(3.0 * (n6 + n7) - 1.35),
+            t(3.0 * (n8 + n9) - 1.35),
+        )

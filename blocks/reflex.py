@@ -1,4 +1,5 @@
 """The self-protective upside-down reflex (spec §5, [D])."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -21,8 +22,11 @@ class UpsideDownReflex(Block):
 
     class Params(BaseModel):
         threshold: float = Field(0.5, description="UD above this means upside-down (0.5: UD is 0/1) [D]")
-        posture: list[float] = Field([0.0, 1.0, -1.0], description="held commands: [TC, CTr, FTi] for "
-                                     "every leg, or 18 values; default legs folded in [D]")
+        posture: list[float] = Field(
+            [0.0, 1.0, -1.0],
+            description="held commands: [TC, CTr, FTi] for "
+            "every leg, or 18 values; default legs folded in [D]",
+        )
 
         @field_validator("posture")
         @classmethod
@@ -31,8 +35,10 @@ class UpsideDownReflex(Block):
                 raise ValueError(f"posture needs 3 values (TC, CTr, FTi) or 18, got {len(v)}")
             return v
 
-    inputs = (In("m", shape=(18,), range=(-1.0, 1.0), doc="motor commands from the CPG path"),
-              In("UD", doc="upside-down detector signal"))
+    inputs = (
+        In("m", shape=(18,), range=(-1.0, 1.0), doc="motor commands from the CPG path"),
+        In("UD", doc="upside-down detector signal"),
+    )
     outputs = (Out("m", shape=(18,), range=(-1.0, 1.0), doc="motor commands, posture while upside-down"),)
 
     def configure(self):

@@ -1,4 +1,5 @@
 """Sources that replay recorded or synthetic signals into a graph."""
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -43,8 +44,9 @@ class Replay(Block):
             try:
                 with np.load(path) as z:
                     if self.key not in z.files:
-                        raise ParameterError(f"Replay: '{path}' has no array '{self.key}' "
-                                             f"(it has {', '.join(z.files)})")
+                        raise ParameterError(
+                            f"Replay: '{path}' has no array '{self.key}' (it has {', '.join(z.files)})"
+                        )
                     arr = np.asarray(z[self.key], dtype=float)
             except OSError as exc:
                 raise ParameterError(f"Replay: cannot read '{path}': {exc}") from None

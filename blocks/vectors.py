@@ -5,6 +5,7 @@ The robot delivers some channels as vectors (IM: pitch, roll; GR: three body rat
 and the backbone apart: ``graphs/sensor_interface.yaml`` and ``graphs/amos_wd06_closed_loop.yaml``
 convert with these memoryless blocks (direct feedthrough).
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -75,8 +76,9 @@ class Concat(Block):
     ``sizes`` gives each input's length (``null``: a scalar)."""
 
     class Params(BaseModel):
-        sizes: list[int | None] = Field(min_length=1, description="length of each input vector; "
-                                        "null for a scalar input")
+        sizes: list[int | None] = Field(
+            min_length=1, description="length of each input vector; null for a scalar input"
+        )
 
         @model_validator(mode="after")
         def _positive(self):
@@ -85,8 +87,9 @@ class Concat(Block):
             return self
 
     def input_ports(self):
-        return tuple(In(f"in{i}", shape=() if s is None else (s,), doc=f"part {i}")
-                     for i, s in enumerate(self.sizes))
+        return tuple(
+            In(f"in{i}", shape=() if s is None else (s,), doc=f"part {i}") for i, s in enumerate(self.sizes)
+        )
 
     def output_ports(self):
         n = sum(1 if s is None else s for s in self.sizes)

@@ -1,11 +1,12 @@
 """The velocity regulating network of one body side (spec §4, [G]): the side's leg drive times its
 steering input. The steering inputs come from the orienting unit (blocks/orienting.py)."""
+
 from __future__ import annotations
 
 from cpgflow.runtime import Block, In, Out, State, register
 
-W = 1.7246       # hidden weight magnitude [G]
-B = -2.48285     # hidden bias [G]
+W = 1.7246  # hidden weight magnitude [G]
+B = -2.48285  # hidden bias [G]
 
 
 @register
@@ -26,14 +27,21 @@ class VRN(Block):
     """
 
     kind = "neuron"
-    inputs = (In("n11", range=(-1.0, 1.0), doc="PSN n11 (the CTr path signal)"),
-              In("u", default=-1.0, range=(-1.0, 1.0), doc="steering input of this side (−1 = forward)"))
+    inputs = (
+        In("n11", range=(-1.0, 1.0), doc="PSN n11 (the CTr path signal)"),
+        In("u", default=-1.0, range=(-1.0, 1.0), doc="steering input of this side (−1 = forward)"),
+    )
     outputs = (Out("out", state="out", range=(-1.0, 1.0), doc="≈ 0.70·X·Y, drives this side's TC joints"),)
     states = tuple(State(n) for n in ("X", "Y", "h2", "h3", "h4", "h5", "out"))
 
     def update(self, n11, u, X, Y, h2, h3, h4, h5):
         t = self.m.tanh
-        return (t(1.75 * n11), t(5.0 * u),
-                t(W * X + W * Y + B), t(-W * X - W * Y + B),
-                t(W * X - W * Y + B), t(-W * X + W * Y + B),
-                t(0.5 * h2 + 0.5 * h3 - 0.5 * h4 - 0.5 * h5))
+        return (
+            t(1.75 * n11),
+            t(5.0 * u),
+            t(W * X + W * Y + B),
+            t(-W * X - W * Y + B),
+            t(W * X - W * Y + B),
+            t(-W * X + W * Y + B),
+            t(0.5 * h2 + 0.5 * h3 - 0.5 * h4 - 0.5 * h5),
+        )

@@ -387,7 +387,7 @@ class Hexapod:
     def heading(self) -> float:
         """Where the body faces in the ground plane, rad (its long axis; the same on its back)."""
         _, orn = pybullet.getBasePositionAndOrientation(self.robot, physicsClientId=self.cid)
-        yaw = pybullet.getEulerFromQuaternion(orn)[2]   # the yaw recordings use (pose())
+        yaw = pybullet.getEulerFromQuaternion(orn)[2]  # the yaw recordings use (pose())
         m = pybullet.getMatrixFromQuaternion(orn)
         if math.hypot(m[0], m[3]) < 1e-6:  # standing on its nose or tail
             return yaw

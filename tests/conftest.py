@@ -17,11 +17,14 @@ def mode(request):
 def interrupt_cli(args: list[str], running: str, timeout: float = 60.0) -> tuple[int, str]:
     """Run ``cpgflow ARGS`` in a subprocess, press Ctrl-C once its stderr shows ``running`` (its
     progress bar), and return its exit code and the rest of its stderr."""
-    proc = subprocess.Popen([sys.executable, "-m", "cpgflow.runtime.cli", *args], stderr=subprocess.PIPE,
-                            text=True,
-                            # a shell that starts this suite in the background ignores SIGINT in its
-                            # children; the run must see Ctrl-C as an interactive user's would
-                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "cpgflow.runtime.cli", *args],
+        stderr=subprocess.PIPE,
+        text=True,
+        # a shell that starts this suite in the background ignores SIGINT in its
+        # children; the run must see Ctrl-C as an interactive user's would
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+    )
     seen = ""
     while running not in seen:
         ch = proc.stderr.read(1)

@@ -39,6 +39,7 @@ One idea per module, each importing only those above it:
 - ``plots.py``: a run's figure;
 - ``cli.py``: ``cpgflow scenario`` (:func:`add_arguments`, :func:`main`).
 """
+
 from __future__ import annotations
 
 from . import judges  # noqa: F401  (registers the scenarios)
@@ -50,8 +51,36 @@ from .paths import EXTRA_PROBES, FEET_OFF, FLAGS, REFLEX, REFLEX_BLOCK, U_L, U_R
 from .plots import behaviour_trajectory_axes, period_flags_axes, plot_run
 from .runner import run_scenario, verdict
 
-__all__ = ["BEHAVIOURS", "EXTRA_PROBES", "FEET_OFF", "FLAGS", "REFLEX", "REFLEX_BLOCK", "SCENARIOS",
-           "STEERING_U", "U_L", "U_R", "Check", "Event", "ObstacleWatch", "Run", "Scenario",
-           "add_arguments", "behaviour_trajectory_axes", "behaviours", "episodes", "flag_key", "get",
-           "main", "period_flags_axes", "plot_run", "rounded", "run_scenario", "scenario", "share",
-           "turn_back", "turn_over", "verdict"]
+__all__ = [
+    "BEHAVIOURS",
+    "EXTRA_PROBES",
+    "FEET_OFF",
+    "FLAGS",
+    "REFLEX",
+    "REFLEX_BLOCK",
+    "SCENARIOS",
+    "STEERING_U",
+    "U_L",
+    "U_R",
+    "Check",
+    "Event",
+    "ObstacleWatch",
+    "Run",
+    "Scenario",
+    "add_arguments",
+    "behaviour_trajectory_axes",
+    "behaviours",
+    "episodes",
+    "flag_key",
+    "get",
+    "main",
+    "period_flags_axes",
+    "plot_run",
+    "rounded",
+    "run_scenario",
+    "scenario",
+    "share",
+    "turn_back",
+    "turn_over",
+    "verdict",
+]

@@ -7,6 +7,7 @@ detectors' threshold come from their one source, :mod:`cpgflow.blocks.selector`;
 here is only what the robot is seen to do, in the paper's words. The scenarios' figures and the
 parcours (``experiments/parcours.py``) count the same behaviours.
 """
+
 from __future__ import annotations
 
 from collections.abc import Iterator
@@ -63,7 +64,7 @@ def needs_its_flag(stimulus: str) -> bool:
     the feet-off detectors see the foot of a slope as rough ground, so p = 8 alone is the fast
     wave on rough terrain)."""
     period = TABLE_1[stimulus]
-    below = PRIORITY[PRIORITY.index(stimulus) + 1:]
+    below = PRIORITY[PRIORITY.index(stimulus) + 1 :]
     return period is None or stimulus in NEED_THE_LIGHT or any(TABLE_1[s] == period for s in below)
 
 
@@ -72,8 +73,9 @@ def walking(p: np.ndarray) -> np.ndarray:
     return np.isin(p, WALKING)
 
 
-def _rules(p: np.ndarray, on: dict[str, np.ndarray],
-           steering: np.ndarray) -> Iterator[tuple[str, np.ndarray]]:
+def _rules(
+    p: np.ndarray, on: dict[str, np.ndarray], steering: np.ndarray
+) -> Iterator[tuple[str, np.ndarray]]:
     """(row, where it is shown), lowest priority first: a later row overwrites an earlier one."""
     yield DEFAULT, p == DEFAULT_PERIOD
     for stimulus in reversed(PRIORITY):

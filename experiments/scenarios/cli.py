@@ -1,4 +1,5 @@
 """The command line: ``cpgflow scenario [NAME] [--list] [--seed S] [--out DIR] ...``."""
+
 from __future__ import annotations
 
 import argparse
@@ -14,12 +15,24 @@ def add_arguments(sp: argparse.ArgumentParser) -> None:
     sp.add_argument("name", nargs="?", help="the scenario (see --list)")
     sp.add_argument("--list", action="store_true", help="list the scenarios and exit")
     sp.add_argument("--seed", type=int, default=0, help="sensor-noise seed (default 0)")
-    sp.add_argument("--out", type=Path, default=Path("runs") / "scenarios",
-                    help="folder for NAME.png, NAME.json (and NAME.npz) (default runs/scenarios)")
-    sp.add_argument("--set", action="append", default=[], metavar="BLOCK.PARAM=VALUE",
-                    help="override a closed-loop graph parameter (repeatable)")
-    sp.add_argument("--recording", action="store_true",
-                    help="also write the run's recording, NAME.npz (kept if the run fails or is interrupted)")
+    sp.add_argument(
+        "--out",
+        type=Path,
+        default=Path("runs") / "scenarios",
+        help="folder for NAME.png, NAME.json (and NAME.npz) (default runs/scenarios)",
+    )
+    sp.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="BLOCK.PARAM=VALUE",
+        help="override a closed-loop graph parameter (repeatable)",
+    )
+    sp.add_argument(
+        "--recording",
+        action="store_true",
+        help="also write the run's recording, NAME.npz (kept if the run fails or is interrupted)",
+    )
     sp.add_argument("--gui", action="store_true", help="show the pybullet window")
     sp.add_argument("--quiet", "-q", action="store_true", help="no progress bar")
 
@@ -33,7 +46,8 @@ def main(args: argparse.Namespace) -> int:
         return 0
     from cpgflow.runtime import parse_set
     from cpgflow.runtime.files import write_atomic
-    args.out.mkdir(parents=True, exist_ok=True)      # before the run: a bad --out fails at once
+
+    args.out.mkdir(parents=True, exist_ok=True)  # before the run: a bad --out fails at once
     stem = f"{args.name}" if args.seed == 0 else f"{args.name}_seed{args.seed}"
     sets = parse_set(args.set)
     npz = args.out / f"{stem}.npz" if args.recording else None

@@ -1,6 +1,7 @@
 """What happens to the robot besides its world: scripted events (turned over and back by hand),
 and the watch on its distance to the obstacles. Both act through the robot's scripting API
 (:class:`cpgflow.robots.hexapod.Hexapod`), given as ``sim.resource("robot")[0]``."""
+
 from __future__ import annotations
 
 
@@ -18,7 +19,7 @@ class ObstacleWatch:
     """After every control tick: whether any part of the robot touches an obstacle of the world,
     and how close it is to the nearest one."""
 
-    RANGE = 0.5   # m: closest points beyond this are not looked for
+    RANGE = 0.5  # m: closest points beyond this are not looked for
 
     def __init__(self, robot):
         self.touching: list[bool] = []

@@ -1,10 +1,12 @@
 """A scenario and its run: :class:`Scenario` (registered with :func:`scenario`), the :class:`Run`
 its judge reads, and the :class:`Check` values the judge returns."""
+
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 
@@ -21,7 +23,7 @@ class Check:
 
     name: str
     value: float
-    op: str           # ">=", "<=", ">", "<"
+    op: str  # ">=", "<=", ">", "<"
     threshold: float
 
     @property
@@ -32,8 +34,13 @@ class Check:
         return bool({">=": v >= t, "<=": v <= t, ">": v > t, "<": v < t}[self.op])
 
     def as_dict(self) -> dict[str, Any]:
-        return {"name": self.name, "value": rounded(self.value), "op": self.op,
-                "threshold": self.threshold, "passed": self.passed}
+        return {
+            "name": self.name,
+            "value": rounded(self.value),
+            "op": self.op,
+            "threshold": self.threshold,
+            "passed": self.passed,
+        }
 
 
 def rounded(v) -> float | None:
@@ -56,11 +63,11 @@ class Event:
 @dataclass(frozen=True)
 class Scenario:
     name: str
-    row: str                    # the Table 1 row it reproduces
-    world: str                  # a shipped world (robots/worlds/scenario_*.yaml)
-    seconds: float              # simulated
-    judge: Callable[["Run"], list[Check]]
-    expect: str                 # Table 1: period and behaviour
+    row: str  # the Table 1 row it reproduces
+    world: str  # a shipped world (robots/worlds/scenario_*.yaml)
+    seconds: float  # simulated
+    judge: Callable[[Run], list[Check]]
+    expect: str  # Table 1: period and behaviour
     events: tuple[Event, ...] = ()
     watch_obstacles: bool = False
     doc: str = ""
@@ -71,10 +78,13 @@ SCENARIOS: dict[str, Scenario] = {}
 
 def scenario(name: str, row: str, world: str, seconds: float, expect: str, **kw):
     """Decorator: register a judge ``judge(run) -> [Check, ...]`` as a scenario."""
+
     def deco(judge: Callable[[Run], list[Check]]):
-        SCENARIOS[name] = Scenario(name, row, world, seconds, judge, expect,
-                                   doc=(judge.__doc__ or "").strip(), **kw)
+        SCENARIOS[name] = Scenario(
+            name, row, world, seconds, judge, expect, doc=(judge.__doc__ or "").strip(), **kw
+        )
         return judge
+
     return deco
 
 

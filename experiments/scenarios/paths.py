@@ -7,6 +7,7 @@ motor commands, and read the reflex's posture: each is a path into
 :func:`~.runner.run_scenario` loads the graph, so a renamed block fails at once, with the path,
 the file and line where it breaks and the closest name, before any physics runs.
 """
+
 from __future__ import annotations
 
 from cpgflow.blocks.selector import STIMULI
@@ -16,13 +17,13 @@ from ..closed_loop import FC, PERIOD, POSE
 
 #: the robot block; its resource is the robot in its physics world
 ROBOT = "robot"
-ROBOT_UD = f"{ROBOT}.UD"                            # the upside-down sensor, 0/1
-TARGETS = "actuators.targets"                       # the 19 joint targets the robot receives, rad
-REFLEX = "controller.reflex.m"                      # the 18 motor commands after the reflex
+ROBOT_UD = f"{ROBOT}.UD"  # the upside-down sensor, 0/1
+TARGETS = "actuators.targets"  # the 19 joint targets the robot receives, rad
+REFLEX = "controller.reflex.m"  # the 18 motor commands after the reflex
 REFLEX_BLOCK = "controller.reflex.reflex"
-POSTURE = f"{REFLEX_BLOCK}.posture"                 # what the reflex holds while upside-down
-U_L, U_R = "controller.orient.u_L", "controller.orient.u_R"   # the orienting unit's steering
-FEET_OFF = "controller.pre.feet_off_slow.y"         # feet off the ground, 3.7 s mean
+POSTURE = f"{REFLEX_BLOCK}.posture"  # what the reflex holds while upside-down
+U_L, U_R = "controller.orient.u_L", "controller.orient.u_R"  # the orienting unit's steering
+FEET_OFF = "controller.pre.feet_off_slow.y"  # feet off the ground, 3.7 s mean
 #: the detector flags of preprocessing.yaml: Table 1's stimuli, by name
 FLAGS = STIMULI
 

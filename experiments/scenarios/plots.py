@@ -1,5 +1,6 @@
 """A scenario's figure: the top view coloured by behaviour, the period and the detector flags over
 time, the footfall (``NAME.png``)."""
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -24,7 +25,7 @@ def behaviour_trajectory_axes(ax, rec: Recording, world, labels: np.ndarray) -> 
 
     pose = rec[POSE][:, 0]
     draw_world(ax, world)
-    for text in list(ax.texts):   # the segment labels: the bands show the segments, labels crowd
+    for text in list(ax.texts):  # the segment labels: the bands show the segments, labels crowd
         text.remove()
     shown = [b for b in BEHAVIOURS if (labels == b).any()]
     for b in shown:
@@ -47,8 +48,11 @@ def behaviour_trajectory_axes(ax, rec: Recording, world, labels: np.ndarray) -> 
     ax.set_xlabel("x (m)", fontsize=8)
     ax.set_ylabel("y (m)", fontsize=8)
     ax.tick_params(labelsize=7)
-    ax.legend(handles=[Line2D([], [], ls="", marker="o", ms=4, color=BEHAVIOURS[b], label=b) for b in shown],
-              loc="best", fontsize=6)
+    ax.legend(
+        handles=[Line2D([], [], ls="", marker="o", ms=4, color=BEHAVIOURS[b], label=b) for b in shown],
+        loc="best",
+        fontsize=6,
+    )
 
 
 def period_flags_axes(ax, rec: Recording, labels: np.ndarray | None = None) -> None:
@@ -86,7 +90,10 @@ def plot_run(run: Run, path: Path, verdict_: dict[str, Any] | None = None) -> No
     ax_f.set_xlabel("t (s)", fontsize=8)
     ax_f.tick_params(labelsize=7)
     v = verdict_ or verdict(run)
-    fig.suptitle(f"{run.scenario.row} -> {run.scenario.expect}: "
-                 f"{'PASSED' if v['passed'] else 'FAILED'} (seed {run.seed})", fontsize=10)
+    fig.suptitle(
+        f"{run.scenario.row} -> {run.scenario.expect}: "
+        f"{'PASSED' if v['passed'] else 'FAILED'} (seed {run.seed})",
+        fontsize=10,
+    )
     path.parent.mkdir(parents=True, exist_ok=True)
     save(fig, path, dpi=110)

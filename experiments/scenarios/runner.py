@@ -1,9 +1,11 @@
 """Running a scenario in the closed loop (:func:`run_scenario`) and its verdict (:func:`verdict`)."""
+
 from __future__ import annotations
 
 import time
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -16,8 +18,15 @@ from .events import ObstacleWatch
 from .model import Run, get, rounded
 
 
-def run_scenario(name: str, seed: int = 0, sets: Sequence[tuple[str, Any]] = (), progress: bool = False,
-                 keep_partial: Path | None = None, gui: bool = False, graph: str | Path = GRAPH) -> Run:
+def run_scenario(
+    name: str,
+    seed: int = 0,
+    sets: Sequence[tuple[str, Any]] = (),
+    progress: bool = False,
+    keep_partial: Path | None = None,
+    gui: bool = False,
+    graph: str | Path = GRAPH,
+) -> Run:
     """Run scenario ``name`` in the closed loop ``graph`` (a variant of the shipped one: every
     path of :mod:`.paths` must resolve in it, else a GraphError before any physics runs).
     ``keep_partial``: if the run fails or is interrupted, what it recorded so far is saved there
@@ -61,12 +70,19 @@ def verdict(run: Run) -> dict[str, Any]:
     checks = run.scenario.judge(run)
     labels = behaviours(run.rec)
     names, counts = np.unique(labels, return_counts=True)
-    return {"scenario": run.scenario.name, "row": run.scenario.row, "expect": run.scenario.expect,
-            "seed": run.seed, "passed": all(c.passed for c in checks),
-            "measured": {c.name: rounded(c.value) for c in checks},
-            "checks": [c.as_dict() for c in checks],
-            "world": run.scenario.world, "simulated_s": round(run.rec.ticks * run.dt, 3),
-            "wall_s": round(run.wall_s, 2),
-            "time_in_period_s": {str(int(q)): round(float(c * run.dt), 2)
-                                 for q, c in zip(*np.unique(run.p, return_counts=True))},
-            "behaviours_s": {str(n): round(float(c * run.dt), 2) for n, c in zip(names, counts)}}
+    return {
+        "scenario": run.scenario.name,
+        "row": run.scenario.row,
+        "expect": run.scenario.expect,
+        "seed": run.seed,
+        "passed": all(c.passed for c in checks),
+        "measured": {c.name: rounded(c.value) for c in checks},
+        "checks": [c.as_dict() for c in checks],
+        "world": run.scenario.world,
+        "simulated_s": round(run.rec.ticks * run.dt, 3),
+        "wall_s": round(run.wall_s, 2),
+        "time_in_period_s": {
+            str(int(q)): round(float(c * run.dt), 2) for q, c in zip(*np.unique(run.p, return_counts=True))
+        },
+        "behaviours_s": {str(n): round(float(c * run.dt), 2) for n, c in zip(names, counts)},
+    }

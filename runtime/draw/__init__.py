@@ -12,6 +12,7 @@ One idea per module, each importing only those before it: ``style`` (the look), 
 diagram read off the graph), ``dot`` and ``mermaid`` (source for other programs), ``layout``
 (the built-in placement), ``scene`` (the placed diagram as shapes), ``paint`` (shapes to SVG, PNG).
 """
+
 from __future__ import annotations
 
 import os
@@ -31,8 +32,18 @@ from .style import DELAY_MARK, STYLE
 if TYPE_CHECKING:
     from ..graph import Graph
 
-__all__ = ["draw", "to_svg", "to_png", "to_dot", "to_mermaid", "DELAY_MARK", "STYLE", "SUFFIXES",
-           "ENGINES", "ENGINE_ENV"]
+__all__ = [
+    "draw",
+    "to_svg",
+    "to_png",
+    "to_dot",
+    "to_mermaid",
+    "DELAY_MARK",
+    "STYLE",
+    "SUFFIXES",
+    "ENGINES",
+    "ENGINE_ENV",
+]
 
 SUFFIXES = (".svg", ".png", ".dot", ".mmd")
 ENGINES = ("auto", "graphviz", "builtin")
@@ -48,12 +59,16 @@ def draw(graph: Graph, path: str | os.PathLike[str], engine: str | None = None) 
     """
     path = Path(path)
     writers: dict[str, Callable[[], str | bytes]] = {
-        ".svg": lambda: to_svg(graph, engine), ".png": lambda: to_png(graph, engine),
-        ".dot": lambda: to_dot(graph), ".mmd": lambda: to_mermaid(graph)}
+        ".svg": lambda: to_svg(graph, engine),
+        ".png": lambda: to_png(graph, engine),
+        ".dot": lambda: to_dot(graph),
+        ".mmd": lambda: to_mermaid(graph),
+    }
     writer = writers.get(path.suffix.lower())
     if writer is None:
-        raise GraphError(f"cannot draw to '{path.name}': the suffix picks the format, one of "
-                         f"{', '.join(SUFFIXES)}")
+        raise GraphError(
+            f"cannot draw to '{path.name}': the suffix picks the format, one of {', '.join(SUFFIXES)}"
+        )
     write_atomic(path, writer())
     return path
 
@@ -91,6 +106,8 @@ def _use_graphviz(engine: str | None) -> bool:
         raise GraphError(f"unknown drawing engine '{engine}': use one of {', '.join(ENGINES)}")
     found = engine != "builtin" and shutil.which("dot") is not None
     if engine == "graphviz" and not found:
-        raise GraphError("drawing engine 'graphviz' needs the Graphviz 'dot' program on PATH; "
-                         "install Graphviz, or use engine='builtin'")
+        raise GraphError(
+            "drawing engine 'graphviz' needs the Graphviz 'dot' program on PATH; "
+            "install Graphviz, or use engine='builtin'"
+        )
     return found

@@ -4,6 +4,7 @@ Every block is an HTML-like record node with one port per block port, so a wire 
 enters at its port; subgraphs are nested clusters, the graph's inputs and outputs rank first and
 last.
 """
+
 from __future__ import annotations
 
 import subprocess
@@ -17,11 +18,13 @@ def source(d: Diagram) -> str:
     """Graphviz source: HTML-like record nodes with one port per block port."""
     kids, members = d.tree(), d.members()
     number = {c: i for i, c in enumerate(d.clusters)}
-    out = [f"digraph {_q(d.title)} {{",
-           f'  graph [rankdir=LR, newrank=true, nodesep=0.25, ranksep=0.6, fontname="Helvetica", '
-           f'fontsize=13, labelloc=t, labeljust=l, label={_q(d.title)}];',
-           '  node [shape=plain, fontname="Helvetica", fontsize=10];',
-           f'  edge [fontname="Helvetica", fontsize=9, color="{WIRE}", arrowsize=0.6];']
+    out = [
+        f"digraph {_q(d.title)} {{",
+        f'  graph [rankdir=LR, newrank=true, nodesep=0.25, ranksep=0.6, fontname="Helvetica", '
+        f"fontsize=13, labelloc=t, labeljust=l, label={_q(d.title)}];",
+        '  node [shape=plain, fontname="Helvetica", fontsize=10];',
+        f'  edge [fontname="Helvetica", fontsize=9, color="{WIRE}", arrowsize=0.6];',
+    ]
 
     def emit(prefix: str, indent: str) -> None:
         for box in members[prefix]:
@@ -29,8 +32,10 @@ def source(d: Diagram) -> str:
         for sub in kids[prefix]:
             fill = CLUSTER_FILLS[(depth(sub) - 1) % 2]
             out.append(f"{indent}subgraph cluster_{number[sub]} {{")
-            out.append(f'{indent}  graph [label={_q(d.clusters[sub])}, style="rounded,filled", '
-                       f'fillcolor="{fill}", color="#aaaaaa", fontsize=10];')
+            out.append(
+                f'{indent}  graph [label={_q(d.clusters[sub])}, style="rounded,filled", '
+                f'fillcolor="{fill}", color="#aaaaaa", fontsize=10];'
+            )
             emit(sub, indent + "  ")
             out.append(f"{indent}}}")
 
@@ -40,8 +45,11 @@ def source(d: Diagram) -> str:
         if ends:
             out.append(f"  {{rank={rank}; {'; '.join(ends)};}}")
     for w in d.wires:
-        style = (f' [style=dashed, color="{DELAY_WIRE}", fontcolor="{DELAY_WIRE}", '
-                 f'label="{DELAY_MARK}"]') if w.delay else ""
+        style = (
+            (f' [style=dashed, color="{DELAY_WIRE}", fontcolor="{DELAY_WIRE}", label="{DELAY_MARK}"]')
+            if w.delay
+            else ""
+        )
         out.append(f"  {_q(w.src)}:o{w.src_port}:e -> {_q(w.dst)}:i{w.dst_port}:w{style};")
     out.append("}")
     return "\n".join(out) + "\n"
@@ -59,13 +67,17 @@ def _label(box: Box) -> str:
     fill, stroke = colours(box.kind)
     look = ' style="rounded"' if box.kind in STATEFUL or box.terminal else ""
     border = 2 if box.kind in STATEFUL else 1
-    head = f'<table border="{border}" cellborder="0" cellspacing="0" cellpadding="2" ' \
-           f'bgcolor="{fill}" color="{stroke}"{look}>'
+    head = (
+        f'<table border="{border}" cellborder="0" cellspacing="0" cellpadding="2" '
+        f'bgcolor="{fill}" color="{stroke}"{look}>'
+    )
     if box.terminal:
         port = "o0" if box.kind == "input" else "i0"
         return f'{head}<tr><td port="{port}" cellpadding="3">{_h(box.title)}</td></tr></table>'
-    rows = [f'<tr><td colspan="2" cellpadding="4"><b>{_h(box.title)}</b><br/>'
-            f'<font point-size="8" color="#555555">{_h(box.subtitle)}</font></td></tr>']
+    rows = [
+        f'<tr><td colspan="2" cellpadding="4"><b>{_h(box.title)}</b><br/>'
+        f'<font point-size="8" color="#555555">{_h(box.subtitle)}</font></td></tr>'
+    ]
     for i in range(max(len(box.ins), len(box.outs))):
         left = right = "<td></td>"
         if i < len(box.ins):

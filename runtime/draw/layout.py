@@ -3,6 +3,7 @@
 A box's layer is its longest path from the sources, so the diagram reads left to right; the
 wires that close a loop are drawn backwards.
 """
+
 from __future__ import annotations
 
 import networkx as nx
@@ -11,7 +12,7 @@ from .model import Box, Diagram, Wire, common, depth, inside, parent
 
 MARGIN, TITLE_HEAD = 16.0, 34.0
 EDGE = 36.0  # left and right of the outer layers, for wires that turn back there
-HEAD, ROW = 32.0, 14.0      # a block's title band, one port row
+HEAD, ROW = 32.0, 14.0  # a block's title band, one port row
 PAD, CLUSTER_HEAD = 12.0, 22.0
 GAP_X, GAP_Y, LANE_GAP = 64.0, 14.0, 8.0
 MIN_COL = 24.0
@@ -31,8 +32,11 @@ def _text_width(text: str, size: float, bold: bool = False) -> float:
 def _box_size(box: Box) -> tuple[float, float]:
     if box.terminal:
         return max(40.0, _text_width(box.title, 10) + 22), 22.0
-    ports = (max((_text_width(p.label, 9) for p in box.ins), default=0)
-             + max((_text_width(p.label, 9) for p in box.outs), default=0) + 24)
+    ports = (
+        max((_text_width(p.label, 9) for p in box.ins), default=0)
+        + max((_text_width(p.label, 9) for p in box.outs), default=0)
+        + 24
+    )
     w = max(_text_width(box.title, 11, True), _text_width(box.subtitle, 9), ports, 48) + 16
     return w, HEAD + max(len(box.ins), len(box.outs)) * ROW + 6
 
@@ -112,8 +116,11 @@ class Layout:
                 lanes.append(lane)
             chain = [w.src, *lanes, w.dst]
             self.chain[w] = chain
-            dys = [self.port_dy(w.src, "out", w.src_port), *[0.0] * len(lanes),
-                   self.port_dy(w.dst, "in", w.dst_port)]
+            dys = [
+                self.port_dy(w.src, "out", w.src_port),
+                *[0.0] * len(lanes),
+                self.port_dy(w.dst, "in", w.dst_port),
+            ]
             for i in range(len(chain) - 1):
                 p, q, dp, dq = chain[i], chain[i + 1], dys[i], dys[i + 1]
                 self.links[p].append((q, dp, dq))
@@ -134,7 +141,7 @@ class Layout:
         for c, label in self.d.clusters.items():  # a cluster's label must fit inside it
             lo, hi = self.span[("c", c)]
             need = _text_width(label, 10, True) + 2 * PAD * depth(c)
-            have = sum(width[lo:hi + 1]) + GAP_X * (hi - lo)
+            have = sum(width[lo : hi + 1]) + GAP_X * (hi - lo)
             width[hi] += max(0.0, need - have)
         self.col_w = width
         self.col_x = [EDGE + sum(width[:L]) + GAP_X * L for L in range(n)]

@@ -1,5 +1,6 @@
 """Mermaid: the diagram as a flowchart for Markdown pages. Mermaid has no ports, so each wire is
 labelled 'out→in'."""
+
 from __future__ import annotations
 
 from .model import Diagram

@@ -5,6 +5,7 @@ are nested clusters named by their dotted prefix, the graph's own inputs and out
 terminals. A wire whose source output shows a state (a neuron's, a delay's) carries the value of
 the previous tick.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -97,8 +98,15 @@ def diagram(graph: Graph) -> Diagram:
             else:
                 ins.append(Port(port, port))
         rate = f" · every {fb.rate} ticks" if fb.rate > 1 else ""
-        boxes[name] = Box(name, name.rpartition(".")[2], fb.block.type_name + rate,
-                          fb.block.kind or "", fb.cluster, ins, [Port(p, p) for p in fb.out_ports])
+        boxes[name] = Box(
+            name,
+            name.rpartition(".")[2],
+            fb.block.type_name + rate,
+            fb.block.kind or "",
+            fb.cluster,
+            ins,
+            [Port(p, p) for p in fb.out_ports],
+        )
     for name, src in flat.outputs.items():
         title = f"{name}={short(src.value)}" if src.kind == "const" else name
         boxes[f"output:{name}"] = Box(f"output:{name}", title, "", "output", "", [Port(name, "")], [])
@@ -121,8 +129,11 @@ def diagram(graph: Graph) -> Diagram:
         found = source(src)
         if found:
             wires.append(Wire(found[0], found[1], f"output:{name}", 0, found[2]))
-    clusters = {p: label for p, label in flat.clusters.items()
-                if p and any(inside(b.cluster, p) for b in boxes.values())}
+    clusters = {
+        p: label
+        for p, label in flat.clusters.items()
+        if p and any(inside(b.cluster, p) for b in boxes.values())
+    }
     return Diagram(graph.label, boxes, wires, clusters)
 
 

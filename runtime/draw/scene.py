@@ -1,5 +1,6 @@
 """The scene: a laid-out diagram as shapes to paint (rectangles, texts, paths, in groups that carry
 each block's, wire's and cluster's name and tooltip), so SVG and PNG paint the same picture."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -46,7 +47,7 @@ class Path:
 @dataclass
 class Group:
     kind: str  # the SVG class
-    tip: str   # tooltip
+    tip: str  # tooltip
     attrs: dict[str, str] = field(default_factory=dict)
     items: list[Item] = field(default_factory=list)
 
@@ -68,20 +69,38 @@ def compose(lay: Layout) -> Scene:
     items: list[Item] = [Text(MARGIN, MARGIN + 8, d.title, 13, bold=True)]
     for c in sorted(d.clusters, key=depth):  # outer first, so inner ones paint over them
         x, y, w, h = lay.cluster_box(c)
-        items.append(Group("cluster", d.clusters[c], {"data-cluster": c}, [
-            Rect(x, y, w, h, CLUSTER_FILLS[(depth(c) - 1) % 2], "#aaaaaa", 1.0, 10.0),
-            Text(x + 9, y + 15, d.clusters[c], 10, "#555555", bold=True)]))
+        items.append(
+            Group(
+                "cluster",
+                d.clusters[c],
+                {"data-cluster": c},
+                [
+                    Rect(x, y, w, h, CLUSTER_FILLS[(depth(c) - 1) % 2], "#aaaaaa", 1.0, 10.0),
+                    Text(x + 9, y + 15, d.clusters[c], 10, "#555555", bold=True),
+                ],
+            )
+        )
     marked = set()
     for wire in d.wires:
         color = DELAY_WIRE if wire.delay else WIRE
         start, segs = lay.path(wire)
         tip = lay.port(wire.dst, "in", wire.dst_port)
-        arrow = Path((tip[0] - ARROW, tip[1] - 3.5), [(tip,), ((tip[0] - ARROW, tip[1] + 3.5),)],
-                     color, 1.0, fill=color)
-        group = Group("wire delay" if wire.delay else "wire", d.tip(wire),
-                      {"data-from": d.boxes[wire.src].ref("out", wire.src_port),
-                       "data-to": d.boxes[wire.dst].ref("in", wire.dst_port)},
-                      [Path(start, segs, color, 1.2, wire.delay), arrow])
+        arrow = Path(
+            (tip[0] - ARROW, tip[1] - 3.5),
+            [(tip,), ((tip[0] - ARROW, tip[1] + 3.5),)],
+            color,
+            1.0,
+            fill=color,
+        )
+        group = Group(
+            "wire delay" if wire.delay else "wire",
+            d.tip(wire),
+            {
+                "data-from": d.boxes[wire.src].ref("out", wire.src_port),
+                "data-to": d.boxes[wire.dst].ref("in", wire.dst_port),
+            },
+            [Path(start, segs, color, 1.2, wire.delay), arrow],
+        )
         if wire.delay and (wire.src, wire.src_port) not in marked:  # one mark per source port
             marked.add((wire.src, wire.src_port))
             group.items.append(Text(start[0] + 4, start[1] - 4, DELAY_MARK, 9, DELAY_WIRE, halo=True))
@@ -97,16 +116,23 @@ def _box_group(lay: Layout, box: Box) -> Group:
     if box.terminal:
         px = x + w if box.kind == "input" else x
         ref = box.ref("out" if box.kind == "input" else "in", 0)
-        return Group(f"terminal {box.kind}", ref, {"data-terminal": ref}, [
-            Rect(x, y, w, h, fill, stroke, 1.0, h / 2),
-            Text(x + w / 2, y + h / 2 + 3.5, box.title, 10, anchor="middle"),
-            Rect(px - 2.5, y + h / 2 - 2.5, 5, 5, stroke, stroke, 0.5, 2.5)])
+        return Group(
+            f"terminal {box.kind}",
+            ref,
+            {"data-terminal": ref},
+            [
+                Rect(x, y, w, h, fill, stroke, 1.0, h / 2),
+                Text(x + w / 2, y + h / 2 + 3.5, box.title, 10, anchor="middle"),
+                Rect(px - 2.5, y + h / 2 - 2.5, 5, 5, stroke, stroke, 0.5, 2.5),
+            ],
+        )
     stateful = box.kind in STATEFUL
     items: list[Item] = [
         Rect(x, y, w, h, fill, stroke, 1.8 if stateful else 1.0, 8.0 if stateful else 3.0),
         Text(x + w / 2, y + 15, box.title, 11, anchor="middle", bold=True),
         Text(x + w / 2, y + 27, box.subtitle, 9, "#666666", anchor="middle"),
-        Path((x, y + HEAD), [((x + w, y + HEAD),)], stroke, 0.5)]
+        Path((x, y + HEAD), [((x + w, y + HEAD),)], stroke, 0.5),
+    ]
     for side, ports in (("in", box.ins), ("out", box.outs)):
         for i, p in enumerate(ports):
             px, py = lay.port(box.id, side, i)

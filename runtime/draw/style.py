@@ -1,4 +1,5 @@
 """The look every format shares: colours by block kind, the wire colours, the delay mark."""
+
 from __future__ import annotations
 
 DELAY_MARK = "z⁻¹"

@@ -1,5 +1,6 @@
 """The chaotic CPG with adaptive chaos control (spec §1), its experiments (Fig. 2) and the SO(2)
 oscillator that can replace it."""
+
 from __future__ import annotations
 
 import argparse
@@ -84,7 +85,7 @@ def test_batched_equals_single_value_for_value():
     p[900:, ::2] = 5
     batched = run(p, ticks, lam=lam, x0=x0)
     for i in range(B):
-        g = cpg_graph(lam=[lam[i]], x0=x0[i:i + 1])
+        g = cpg_graph(lam=[lam[i]], x0=x0[i : i + 1])
         g.probe(*ALL_PORTS)
         single = g.build(batch=1, mode="single").run(ticks, inputs={"p": p[:, i]})
         for key in ALL_PORTS:
@@ -136,8 +137,18 @@ def test_fig2a(tmp_path):
 
 
 def test_fig2b(tmp_path):
-    args = experiment_args("fig2b", tmp_path, "--targets", "1,4,6", "--chaos-targets", "1",
-                           "--ticks-per-target", "1200", "--off-ticks", "200")
+    args = experiment_args(
+        "fig2b",
+        tmp_path,
+        "--targets",
+        "1,4,6",
+        "--chaos-targets",
+        "1",
+        "--ticks-per-target",
+        "1200",
+        "--off-ticks",
+        "200",
+    )
     assert load_all()["fig2b"].run(args) == 0
     rows = read_csv(tmp_path / "fig2b.csv")
     assert list(rows[0]) == ["period", "locked", "ticks_to_lock", "final_mu"]
@@ -148,8 +159,20 @@ def test_fig2b(tmp_path):
 
 
 def test_fig2c(tmp_path):
-    args = experiment_args("fig2c", tmp_path, "--periods", "1-6", "--lambdas", "1.2,2.1",
-                           "--initial-conditions", "8", "--ticks", "1000", "--window", "300")
+    args = experiment_args(
+        "fig2c",
+        tmp_path,
+        "--periods",
+        "1-6",
+        "--lambdas",
+        "1.2,2.1",
+        "--initial-conditions",
+        "8",
+        "--ticks",
+        "1000",
+        "--window",
+        "300",
+    )
     assert load_all()["fig2c"].run(args) == 0
     rows = read_csv(tmp_path / "fig2c.csv")
     assert list(rows[0]) == ["neg_log10_lambda", "period", "fraction"]
@@ -163,8 +186,7 @@ def test_fig2c(tmp_path):
 # ----- the SO(2) oscillator ------------------------------------------------------------------
 def test_so2_oscillator_replaces_the_chaotic_cpg_and_oscillates():
     g = cpg_graph()
-    g.add("mean", "Sum", params={"n": 2, "weights": [0.5, 0.5]},
-          inputs={"in0": "cpg.x1", "in1": "cpg.x2"})
+    g.add("mean", "Sum", params={"n": 2, "weights": [0.5, 0.5]}, inputs={"in0": "cpg.x1", "in1": "cpg.x2"})
     g.probe("cpg.x1", "mean.y")
     sim = g.build()
     sim.run(100, inputs={"p": 4})
@@ -179,6 +201,7 @@ def test_so2_oscillator_replaces_the_chaotic_cpg_and_oscillates():
 
 def test_swap_example_writes_its_plot(tmp_path):
     import importlib.util
+
     path = Path(__file__).resolve().parents[2] / "examples" / "swap_cpg.py"
     spec = importlib.util.spec_from_file_location("swap_cpg", path)
     mod = importlib.util.module_from_spec(spec)

@@ -1,5 +1,6 @@
 """The learning neuron and its current error (spec §8) on a synthetic slope: the motor current is a
 known function of the selected period, lowest (equal to the default current) for the slow wave."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -33,8 +34,12 @@ def slope_task(params=None, window=100, alpha=0.01):
     g = Graph()
     g.inputs["IM"] = InputSpec(dtype="float64", doc="inclinometer: 1 on the slope")
     g.inputs["GR"] = InputSpec(dtype="float64", doc="gyro: noise, uncorrelated with the slope")
-    g.add("learn", "LearningNeuron", {"sensors": ["IM", "GR"], "alpha": alpha, **(params or {})},
-          inputs={"IM": "inputs.IM", "GR": "inputs.GR", "e": "err.e"})
+    g.add(
+        "learn",
+        "LearningNeuron",
+        {"sensors": ["IM", "GR"], "alpha": alpha, **(params or {})},
+        inputs={"IM": "inputs.IM", "GR": "inputs.GR", "e": "err.e"},
+    )
     g.add("terrain", SlopeCurrent, inputs={"p": "learn.p", "slope": "inputs.IM"})
     g.add("err", "CurrentError", {"I_d": I_D, "window": window}, inputs={"I": "terrain.I"})
     g.probe("learn.w", "learn.p", "learn.v", "err.e")
@@ -77,7 +82,7 @@ def test_learning_grows_only_the_correlated_weight_and_stops_at_the_zero_error_g
 
     stopped = np.flatnonzero(e != 0)[-1] + 1  # from here on the error is zero
     assert stopped < 1200
-    np.testing.assert_array_equal(w[stopped + 1:], np.broadcast_to(w[stopped + 1], w[stopped + 1:].shape))
+    np.testing.assert_array_equal(w[stopped + 1 :], np.broadcast_to(w[stopped + 1], w[stopped + 1 :].shape))
 
 
 def test_reloaded_weights_select_the_learned_gait_at_once(tmp_path):
@@ -109,13 +114,22 @@ def test_the_period_map_and_weight_files_are_checked(tmp_path):
     with pytest.raises(ParameterError, match="thresholds need"):
         Graph().add("l", "LearningNeuron", {"sensors": ["IM"], "thresholds": [0.1], "periods": [4]})
     with pytest.raises(ParameterError, match="increase"):
-        Graph().add("l", "LearningNeuron",
-                    {"sensors": ["IM"], "thresholds": [0.5, 0.1], "periods": [4, 5, 9]})
+        Graph().add(
+            "l", "LearningNeuron", {"sensors": ["IM"], "thresholds": [0.5, 0.1], "periods": [4, 5, 9]}
+        )
     bad = tmp_path / "w.yaml"
     bad.write_text("weights: {IM: 0.5, FC1: 0.2}\n")
     for file, problem in ((bad, "FC1"), (tmp_path / "none.yaml", "cannot read")):
-        g = Graph().add("l", "LearningNeuron", {"sensors": ["IM"], "weights_file": str(file)},
-                        inputs={"IM": "c.y", "e": "c.y"}).add("c", "Constant")
+        g = (
+            Graph()
+            .add(
+                "l",
+                "LearningNeuron",
+                {"sensors": ["IM"], "weights_file": str(file)},
+                inputs={"IM": "c.y", "e": "c.y"},
+            )
+            .add("c", "Constant")
+        )
         with pytest.raises(ParameterError, match=problem):
             g.validate()
 
@@ -127,8 +141,9 @@ def test_learning_is_identical_in_single_and_batched_mode():
     for i in range(batch):
         single = slope_task().build(mode="single").run(500, inputs=inputs[i])
         for key in single:
-            np.testing.assert_array_equal(single[key][:, 0], batched[key][:, i],
-                                          err_msg=f"{key}, instance {i}")
+            np.testing.assert_array_equal(
+                single[key][:, 0], batched[key][:, i], err_msg=f"{key}, instance {i}"
+            )
 
 
 @pytest.mark.parametrize("batched", [False, True])
@@ -139,13 +154,17 @@ def test_eligibility_credits_the_error_only_to_a_sensor_on_throughout_its_window
     g = Graph()
     g.inputs["IM"] = InputSpec(dtype="float64")
     g.add("err", "Constant", {"value": 0.5})
-    g.add("learn", "LearningNeuron", {"sensors": ["IM"], "alpha": 0.1, "eligibility": 4},
-          inputs={"IM": "inputs.IM", "e": "err.y"})
+    g.add(
+        "learn",
+        "LearningNeuron",
+        {"sensors": ["IM"], "alpha": 0.1, "eligibility": 4},
+        inputs={"IM": "inputs.IM", "e": "err.y"},
+    )
     g.probe("learn.w")
-    im = np.r_[np.ones(2), np.zeros(3), np.ones(10)]          # on, off, then on for good
+    im = np.r_[np.ones(2), np.zeros(3), np.ones(10)]  # on, off, then on for good
     sim = g.build(batch=2) if batched else g.build()
     rec = sim.run(len(im), inputs={"IM": np.stack([im, im], axis=-1) if batched else im})
     w = rec["learn.w"][:, 0, 0]
-    steps = np.diff(w)                 # steps[t]: the update of tick t (recorded at t + 1)
+    steps = np.diff(w)  # steps[t]: the update of tick t (recorded at t + 1)
     # on for 2 ticks: never eligible; on again from tick 5: eligible from its 4th tick, 8, on
     assert np.all(steps[:8] == 0.0) and np.allclose(steps[8:], 0.1 * 0.5, rtol=1e-12, atol=0)

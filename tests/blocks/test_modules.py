@@ -1,5 +1,6 @@
 """The neural modules of the controller against their equations in spec §2–§7, one block at a
 time, each driven through a small graph; and every block bit-identical in both execution modes."""
+
 from __future__ import annotations
 
 import itertools
@@ -32,8 +33,9 @@ def run_block(type_name, params=None, inputs=None, ticks=None, batch=1, mode=Non
     block = g.validate().blocks["b"].block
     g.probe(*(f"b.{p.name}" for p in block.output_ports()))
     rec = g.build(batch=batch, mode=mode).run(ticks, inputs=inputs)
-    return {p.name: rec[f"b.{p.name}"] if batch > 1 else rec[f"b.{p.name}"][:, 0]
-            for p in block.output_ports()}
+    return {
+        p.name: rec[f"b.{p.name}"] if batch > 1 else rec[f"b.{p.name}"][:, 0] for p in block.output_ports()
+    }
 
 
 def controlled_orbit(p, ticks, lam=0.05):
@@ -57,6 +59,7 @@ def minimal_period(x, atol=1e-9):
 
 
 # ---- §6 preprocessing ------------------------------------------------------------------------
+
 
 def test_sensor_scale_maps_the_raw_range_linearly_and_clips():
     raw = np.array([0.0, 255.75, 511.5, 1023.0, -50.0, 2000.0])
@@ -120,6 +123,7 @@ def test_minimal_recurrent_controller_pair_follows_its_equations():
 
 # ---- §7 period selection ---------------------------------------------------------------------
 
+
 def run_selector(stimuli, params=None):
     """stimuli: one dict {stimulus: value} per tick; returns p per tick."""
     data = {name: np.array([tick.get(name, 0.0) for tick in stimuli]) for name in TABLE_1}
@@ -134,8 +138,12 @@ def test_selector_picks_the_table_1_period_of_each_stimulus(stimulus, period):
 
 
 def test_selector_keeps_the_period_while_upside_down():
-    ticks = [{"light": 1}] * 3 + [{"light": 1, "upside_down": 1}] * 3 + [{"upside_down": 1, "rough": 1}] * 3 \
+    ticks = (
+        [{"light": 1}] * 3
+        + [{"light": 1, "upside_down": 1}] * 3
+        + [{"upside_down": 1, "rough": 1}] * 3
         + [{"rough": 1}] * 3
+    )
     np.testing.assert_array_equal(run_selector(ticks), [9] + [4] * 8 + [4, 8, 8])
 
 
@@ -146,8 +154,9 @@ def test_selector_respects_the_priority_of_simultaneous_stimuli(high, low):
 
 def test_selector_priority_and_thresholds_are_parameters():
     params = {"priority": ["light", "predator"], "thresholds": {"light": 0.8}, "periods": {"predator": 5}}
-    p = run_selector([{"predator": 1, "light": 0.7}, {"predator": 1, "light": 0.9}, {"strong_light": 1}, {}],
-                     params)
+    p = run_selector(
+        [{"predator": 1, "light": 0.7}, {"predator": 1, "light": 0.9}, {"strong_light": 1}, {}], params
+    )
     np.testing.assert_array_equal(p, [9, 5, 4, 9])  # strong light is not in this priority list
     with pytest.raises(ParameterError, match="unknown stimuli"):
         Graph().add("s", "PeriodSelector", {"priority": ["light", "lava"]})
@@ -160,6 +169,7 @@ def test_selector_changes_p_only_when_its_decision_changes():
 
 
 # ---- §2 CPG post-processing ------------------------------------------------------------------
+
 
 def postprocessing_graph():
     """CPG state x1, x2 and period p (graph inputs) -> hysteresis neurons -> integrators."""
@@ -222,15 +232,26 @@ def test_postprocessing_restarts_its_counter_on_a_change_of_p_and_keeps_its_stat
 
 # ---- §3 PSN, §4 VRN and orienting --------------------------------------------------------------
 
+
 def psn_reference(c_A, c_B, s):
     """The 12 PSN neurons of spec §3, updated synchronously, in plain numpy."""
     n, out = np.zeros(12), []
     for a, b, sw in zip(c_A, c_B, s):
         out.append(n[10:].copy())
         t = np.tanh
-        n = np.array([t(-sw + 1), t(sw), t(0.5 * a - 5 * n[0]), t(0.5 * b - 5 * n[1]), t(0.5 * b - 5 * n[0]),
-                      t(0.5 * a - 5 * n[1]), *t(0.5 * n[2:6] + 0.5),
-                      t(3 * (n[6] + n[7]) - 1.35), t(3 * (n[8] + n[9]) - 1.35)])
+        n = np.array(
+            [
+                t(-sw + 1),
+                t(sw),
+                t(0.5 * a - 5 * n[0]),
+                t(0.5 * b - 5 * n[1]),
+                t(0.5 * b - 5 * n[0]),
+                t(0.5 * a - 5 * n[1]),
+                *t(0.5 * n[2:6] + 0.5),
+                t(3 * (n[6] + n[7]) - 1.35),
+                t(3 * (n[8] + n[9]) - 1.35),
+            ]
+        )
     return np.array(out)
 
 
@@ -267,16 +288,19 @@ def test_vrn_multiplies_its_inputs():
     np.testing.assert_allclose(out[::-1, :], -out, atol=1e-12)  # odd in Y: u = +1 reverses the side
 
 
-@pytest.mark.parametrize("stimulus,u", [
-    ({}, (-1, -1)),                                   # nothing: both sides forward
-    ({"IR2": 1.0}, (1, -1)),                          # obstacle right: turn left, away
-    ({"IR1": 1.0}, (-1, 1)),                          # obstacle left: turn right
-    ({"IR3": 0.25}, (-1, -0.5)),                      # weak obstacle left: right side slows
-    ({"IR1": 1.0, "IR2": 1.0}, (1, 1)),               # obstacle ahead: back away
-    ({"LDR1": 0.9, "LDR2": 0.1}, (0.6, -1)),          # light left: turn left, toward it
-    ({"LDR1": 0.8, "LDR2": 0.8}, (-1, -1)),           # light ahead: walk on toward it
-    ({"IR4": -1.0, "LDR2": -0.5}, (-1, -1)),          # negative = nothing sensed
-])
+@pytest.mark.parametrize(
+    "stimulus,u",
+    [
+        ({}, (-1, -1)),  # nothing: both sides forward
+        ({"IR2": 1.0}, (1, -1)),  # obstacle right: turn left, away
+        ({"IR1": 1.0}, (-1, 1)),  # obstacle left: turn right
+        ({"IR3": 0.25}, (-1, -0.5)),  # weak obstacle left: right side slows
+        ({"IR1": 1.0, "IR2": 1.0}, (1, 1)),  # obstacle ahead: back away
+        ({"LDR1": 0.9, "LDR2": 0.1}, (0.6, -1)),  # light left: turn left, toward it
+        ({"LDR1": 0.8, "LDR2": 0.8}, (-1, -1)),  # light ahead: walk on toward it
+        ({"IR4": -1.0, "LDR2": -0.5}, (-1, -1)),  # negative = nothing sensed
+    ],
+)
 def test_orienting_turns_away_from_obstacles_and_toward_light(stimulus, u):
     inputs = {k: np.full(1, v) for k, v in stimulus.items()} or {"IR1": np.zeros(1)}
     out = run_block("Orienting", {}, inputs)
@@ -285,13 +309,19 @@ def test_orienting_turns_away_from_obstacles_and_toward_light(stimulus, u):
 
 # ---- §5 motor layer ----------------------------------------------------------------------------
 
+
 def test_motor_neurons_follow_their_equations():
     rng = np.random.default_rng(4)
     ins = {k: rng.uniform(-1, 1, 30) for k in ("n10", "n11", "vrn_L", "vrn_R")}
     out = run_block("MotorNeurons", {}, ins)
     t = np.tanh
-    expect = {"TC_L": t(-2.5 * ins["vrn_L"]), "TC_R": t(-2.5 * ins["vrn_R"]), "CTr": t(5 * ins["n11"] - 0.5),
-              "FTi_middle": t(5 * ins["n10"] - 0.5), "FTi_outer": t(-5 * ins["n11"] - 0.5)}
+    expect = {
+        "TC_L": t(-2.5 * ins["vrn_L"]),
+        "TC_R": t(-2.5 * ins["vrn_R"]),
+        "CTr": t(5 * ins["n11"] - 0.5),
+        "FTi_middle": t(5 * ins["n10"] - 0.5),
+        "FTi_outer": t(-5 * ins["n11"] - 0.5),
+    }
     for name, value in expect.items():
         np.testing.assert_array_equal(out[name][1:], value[:-1], err_msg=name)
 
@@ -304,18 +334,18 @@ def test_delay_line_reads_each_leg_at_its_delay():
     delay = {"R1": 2 * tau, "R2": tau, "R3": 0, "L1": tau_L + 2 * tau, "L2": tau_L + tau, "L3": tau_L}
     for j, name in enumerate(JOINT_NAMES):
         leg, joint = name.split(".")
-        src = {"TC": "TC_" + leg[0], "CTr": "CTr",
-               "FTi": "FTi_middle" if leg[1] == "2" else "FTi_outer"}[joint]
+        src = {"TC": "TC_" + leg[0], "CTr": "CTr", "FTi": "FTi_middle" if leg[1] == "2" else "FTi_outer"}[
+            joint
+        ]
         d = delay[leg]
-        np.testing.assert_array_equal(m[d:, j], signals[src][:ticks - d], err_msg=name)
+        np.testing.assert_array_equal(m[d:, j], signals[src][: ticks - d], err_msg=name)
         assert (m[:d, j] == -1.0).all(), name  # the initial buffer content
 
 
 def test_delay_line_buffers_checkpoint_although_updated_in_place(mode):
     g = Graph()
     g.inputs["u"] = InputSpec(dtype="float64")
-    g.add("delay", "DelayLine", {"tau": 2, "tau_L": 5},
-          inputs={p: "inputs.u" for p in MOTOR_COMMANDS})
+    g.add("delay", "DelayLine", {"tau": 2, "tau_L": 5}, inputs={p: "inputs.u" for p in MOTOR_COMMANDS})
     g.probe("delay.m")
     sim = g.build(mode=mode)
     u = np.random.default_rng(6).uniform(-1, 1, 40)
@@ -329,6 +359,7 @@ def test_delay_line_buffers_checkpoint_although_updated_in_place(mode):
 @pytest.mark.parametrize("p,lags", [(4, (0.5, 0.5)), (5, (0.33, 0.64)), (9, (0.11, 0.53))])
 def test_default_delays_give_the_published_gaits(p, lags):
     from cpgflow.blocks.motor import DelayLine
+
     line, T = DelayLine(), p * (2 * p + 1)
     assert ((line.tau % T) / T, (line.tau_L % T) / T) == pytest.approx(lags, abs=0.01)
 
@@ -349,8 +380,13 @@ def test_joint_mapping_maps_commands_onto_the_joint_windows_in_radians():
     m = np.array([np.full(18, -1.0), np.zeros(18), np.full(18, 1.0), np.full(18, 3.0)])
     out = run_block("JointMapping", {"backbone": 10.0}, {"m": m})
     q = np.degrees(out["q"])
-    windows = {"R1.TC": (0, 50), "L2.TC": (-30, 20), "R3.TC": (-60, -10), "L1.CTr": (45, 75),
-               "R2.FTi": (-130, -120)}
+    windows = {
+        "R1.TC": (0, 50),
+        "L2.TC": (-30, 20),
+        "R3.TC": (-60, -10),
+        "L1.CTr": (45, 75),
+        "R2.FTi": (-130, -120),
+    }
     for name, (lo, hi) in windows.items():
         j = JOINT_NAMES.index(name)
         np.testing.assert_allclose(q[:, j], [lo, (lo + hi) / 2, hi, hi], err_msg=name)
@@ -376,8 +412,11 @@ def test_the_motor_path_walks_a_tripod_at_p_4():
     g.add("psn", "PSN", inputs={"c_A": "integ.o2", "c_B": "integ.o1"})
     g.add("vrn_L", "VRN", inputs={"n11": "psn.n11"})
     g.add("vrn_R", "VRN", inputs={"n11": "psn.n11"})
-    g.add("motor", "MotorNeurons", inputs={"n10": "psn.n10", "n11": "psn.n11", "vrn_L": "vrn_L.out",
-                                           "vrn_R": "vrn_R.out"})
+    g.add(
+        "motor",
+        "MotorNeurons",
+        inputs={"n10": "psn.n10", "n11": "psn.n11", "vrn_L": "vrn_L.out", "vrn_R": "vrn_R.out"},
+    )
     g.add("delay", "DelayLine", inputs={p: f"motor.{p}" for p in MOTOR_COMMANDS})
     g.add("gate", "SwingGate", inputs={"m": "delay.m"})
     g.add("joints", "JointMapping", inputs={"m": "gate.m"})
@@ -399,6 +438,7 @@ def test_the_motor_path_walks_a_tripod_at_p_4():
 
 # ---- both execution modes ------------------------------------------------------------------------
 
+
 def _u(rng, *shape):
     return rng.uniform(-1.0, 1.0, shape)
 
@@ -415,12 +455,22 @@ CASES = {
     "ThresholdDetector": ({"threshold": 0.3, "release": -0.3}, lambda r, T, B: {"x": _u(r, T, B)}),
     "MinimalRecurrentController": ({}, lambda r, T, B: {"x_L": _u(r, T, B), "x_R": _u(r, T, B)}),
     "PeriodSelector": ({}, lambda r, T, B: {k: (_u(r, T, B) > 0.6).astype(float) for k in TABLE_1}),
-    "PostHysteresis": ({}, lambda r, T, B: {"x1": r.uniform(0, 1, (T, B)), "x2": r.uniform(0, 1, (T, B)),
-                                            "p": _periods(r, [0, 1, 4, 5], T, B)}),
-    "PostIntegrator": ({}, lambda r, T, B: {"a1": _u(r, T, B), "a2": _u(r, T, B),
-                                            "p": _periods(r, [0, 1, 4, 9], T, B)}),
-    "PSN": ({}, lambda r, T, B: {"c_A": _u(r, T, B), "c_B": _u(r, T, B),
-                                 "s": (_u(r, T, B) > 0).astype(float)}),
+    "PostHysteresis": (
+        {},
+        lambda r, T, B: {
+            "x1": r.uniform(0, 1, (T, B)),
+            "x2": r.uniform(0, 1, (T, B)),
+            "p": _periods(r, [0, 1, 4, 5], T, B),
+        },
+    ),
+    "PostIntegrator": (
+        {},
+        lambda r, T, B: {"a1": _u(r, T, B), "a2": _u(r, T, B), "p": _periods(r, [0, 1, 4, 9], T, B)},
+    ),
+    "PSN": (
+        {},
+        lambda r, T, B: {"c_A": _u(r, T, B), "c_B": _u(r, T, B), "s": (_u(r, T, B) > 0).astype(float)},
+    ),
     "VRN": ({}, lambda r, T, B: {"n11": _u(r, T, B), "u": _u(r, T, B)}),
     "Orienting": ({}, lambda r, T, B: {k: _u(r, T, B) for k in ("IR1", "IR2", "IR3", "IR4", "LDR1", "LDR2")}),
     "MotorNeurons": ({}, lambda r, T, B: {k: _u(r, T, B) for k in ("n10", "n11", "vrn_L", "vrn_R")}),
@@ -440,5 +490,6 @@ def test_each_block_gives_identical_results_in_single_and_batched_mode(type_name
     for i in range(batch):
         single = run_block(type_name, params, {k: v[:, i] for k, v in inputs.items()}, mode="single")
         for port, rec in single.items():
-            np.testing.assert_array_equal(rec, batched[port][:, i],
-                                          err_msg=f"{type_name}.{port}, instance {i}")
+            np.testing.assert_array_equal(
+                rec, batched[port][:, i], err_msg=f"{type_name}.{port}, instance {i}"
+            )

@@ -1,6 +1,7 @@
 """Table 1 of the paper, its priority and the selector's thresholds are written once, in
 cpgflow.blocks.selector: the shipped graph files take the blocks' defaults instead of restating
 them, and a reader of a recording classifies behaviour with the selector's own rule."""
+
 from __future__ import annotations
 
 import inspect
@@ -26,8 +27,9 @@ def test_graph_files_set_no_parameter_to_its_default(file):
         params = resolve(entry["type"]).Params
         default = params()
         for key, value in (entry.get("params") or {}).items():
-            assert getattr(params.model_validate({key: value}), key) != getattr(default, key), \
+            assert getattr(params.model_validate({key: value}), key) != getattr(default, key), (
                 f"{file}: {name}.{key} = {value!r} restates {entry['type']}'s default"
+            )
 
 
 def test_the_selector_and_its_graph_take_every_stimulus_of_table_1_in_its_order():

@@ -1,6 +1,7 @@
 """Table 1 of the paper in the closed loop: every scenario (experiments/scenarios/) passes its
 judge with the default seed and a second one, and the parcours shows at least eight behaviours in
 one run. Each scenario runs 32-150 s of simulated time (2-10 s of wall time); the parcours 540 s."""
+
 import itertools
 import json
 import shutil
@@ -41,9 +42,19 @@ def test_scenario_passes_its_judge(name, seed, tmp_path, capsys):
 def test_scenario_list_names_every_table_1_row(capsys):
     assert main(["scenario", "--list"]) == 0
     out = capsys.readouterr().out
-    rows = {"Level floor", "Upward slope", "Rough terrain", "Losing ground contact", "Downward slope",
-            "Light stimuli", "Strong light stimuli", "Obstacles", "Turned upside-down",
-            "Attack of a predator", "Default"}
+    rows = {
+        "Level floor",
+        "Upward slope",
+        "Rough terrain",
+        "Losing ground contact",
+        "Downward slope",
+        "Light stimuli",
+        "Strong light stimuli",
+        "Obstacles",
+        "Turned upside-down",
+        "Attack of a predator",
+        "Default",
+    }
     assert all(row in out for row in rows)
     assert all(name in out for name in SCENARIOS)
 
@@ -61,14 +72,18 @@ def test_a_renamed_detector_fails_at_load_with_its_path_and_line(tmp_path, monke
     for name in (GRAPH, "amos_wd06.yaml"):
         shutil.copy(shipped / name, tmp_path / name)
     pre = (shipped / "preprocessing.yaml").read_text(encoding="utf-8")
-    renamed = pre.replace("\n  light:\n", "\n  lamp:\n").replace("light: light.y", "light: lamp.y") \
+    renamed = (
+        pre.replace("\n  light:\n", "\n  lamp:\n")
+        .replace("light: light.y", "light: lamp.y")
         .replace(" light.y,", " lamp.y,")
-    assert renamed.count("lamp") - pre.count("lamp") == 3    # the block, the output, the probe
+    )
+    assert renamed.count("lamp") - pre.count("lamp") == 3  # the block, the output, the probe
     (tmp_path / "preprocessing.yaml").write_text(renamed, encoding="utf-8")
-    Graph.load(tmp_path / GRAPH).validate()     # a good graph: only the path the scenarios read broke
+    Graph.load(tmp_path / GRAPH).validate()  # a good graph: only the path the scenarios read broke
 
     def no_build(*args, **kw):
         raise AssertionError("a simulator was built")
+
     monkeypatch.setattr(Graph, "build", no_build)
     start = time.perf_counter()
     with pytest.raises(GraphError) as err:
@@ -91,8 +106,11 @@ def _recording(periods, sensed=(), steering=False) -> Recording:
     """One tick per period in ``periods``, the stimuli ``sensed`` on throughout, the orienting unit
     steering or not."""
     n = len(periods)
-    data = {PERIOD: np.asarray(periods, dtype=np.int64).reshape(n, 1),
-            U_L: np.full((n, 1), -0.5 if steering else -1.0), U_R: np.full((n, 1), -1.0)}
+    data = {
+        PERIOD: np.asarray(periods, dtype=np.int64).reshape(n, 1),
+        U_L: np.full((n, 1), -0.5 if steering else -1.0),
+        U_R: np.full((n, 1), -1.0),
+    }
     data.update({flag_key(s): np.full((n, 1), float(s in sensed)) for s in STIMULI})
     return Recording(np.arange(n), data, 1 / 27)
 
@@ -122,9 +140,13 @@ def test_parcours_shows_at_least_eight_behaviours_in_one_run():
     # in the parcours' order: level floor first, the incline before the slope, the lamp last
     first = {k: next(t0 for b, t0, _ in eps if b == k) for k in kinds}
     assert kinds[0] == "tetrapod (level floor)"
-    assert first["slow wave (default)"] < first["fast wave (upward slope)"] \
-        < first["transition gait (downward slope)"] < first["tripod toward the light"] \
+    assert (
+        first["slow wave (default)"]
+        < first["fast wave (upward slope)"]
+        < first["transition gait (downward slope)"]
+        < first["tripod toward the light"]
         < first["resting (strong light)"]
+    )
 
 
 @pytest.mark.parametrize("argv", [["scenario", "light", "-q"], ["experiment", "learning", "-q"]])
@@ -150,4 +172,4 @@ def test_scenario_recording_is_written_and_an_interrupted_run_keeps_it(tmp_path)
     assert code == 130, err
     part = Recording.load(out / "rough.npz")
     assert 0 < part.ticks * part.dt < SCENARIOS["rough"].seconds
-    assert not (out / "rough.json").exists()      # no verdict for a run that did not finish
+    assert not (out / "rough.json").exists()  # no verdict for a run that did not finish

@@ -1,5 +1,6 @@
 """The README's Python examples run as written (from any folder: they load nothing from the
 repository)."""
+
 import re
 from pathlib import Path
 
