@@ -13,24 +13,22 @@ from __future__ import annotations
 from cpgflow.blocks.selector import STIMULI
 from cpgflow.runtime import Graph, check_paths
 
-from ..closed_loop import FC, PERIOD, POSE
+from ..closed_loop.paths import FC, MOTOR, PERIOD, POSE, PRE, ROBOT_BLOCK, TARGETS, UPSIDE_DOWN, detector
 
 #: the robot block; its resource is the robot in its physics world
-ROBOT = "robot"
-ROBOT_UD = f"{ROBOT}.UD"  # the upside-down sensor, 0/1
-TARGETS = "actuators.targets"  # the 19 joint targets the robot receives, rad
-REFLEX = "controller.reflex.m"  # the 18 motor commands after the reflex
+ROBOT = ROBOT_BLOCK
+ROBOT_UD = UPSIDE_DOWN  # the upside-down sensor, 0/1
+REFLEX = MOTOR  # the 18 motor commands after the reflex
 REFLEX_BLOCK = "controller.reflex.reflex"
 POSTURE = f"{REFLEX_BLOCK}.posture"  # what the reflex holds while upside-down
 U_L, U_R = "controller.orient.u_L", "controller.orient.u_R"  # the orienting unit's steering
-FEET_OFF = "controller.pre.feet_off_slow.y"  # feet off the ground, 3.7 s mean
+FEET_OFF = f"{PRE}.feet_off_slow.y"  # feet off the ground, 3.7 s mean
 #: the detector flags of preprocessing.yaml: Table 1's stimuli, by name
 FLAGS = STIMULI
 
 
-def flag_key(name: str) -> str:
-    """The detector flag of Table 1's stimulus ``name``, 0/1."""
-    return f"controller.pre.{name}.y"
+#: the detector flag of Table 1's stimulus ``name``, 0/1
+flag_key = detector
 
 
 #: every output the scenarios read from a recording
