@@ -78,7 +78,7 @@ def scenarios_section(verdicts: dict[tuple[str, int], dict], names: list[str], s
         "## Table 1 as scenarios",
         "",
         "Each scenario is a world (`robots/worlds/scenario_*.yaml`), a start pose, stimuli and a judge "
-        "computed from the recording (`experiments/scenarios.py`); run one with "
+        "computed from the recording (`experiments/scenarios/`); run one with "
         "`cpgflow scenario NAME [--seed S]`. A verdict passes when every check passes.",
         "",
         "| scenario | Table 1 | expected | " + " | ".join(f"seed {s}" for s in seeds) + " | wall s |",
