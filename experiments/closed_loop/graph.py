@@ -48,10 +48,10 @@ def closed_loop_graph(
 
 
 def param_value(graph: Graph, path: str) -> Any:
-    """The value of parameter ``path`` ('block.param') in ``graph``, its default if unset."""
+    """The value of parameter ``path`` ('block.param') as ``graph`` runs it: its default if
+    unset, a subgraph override of an including graph applied."""
     head, _, name = path.rpartition(".")
-    node = graph.find_block(head)
-    return getattr(node.block_class().Params(**node.params), name)
+    return getattr(graph.validate().blocks[head].block, name)
 
 
 def robot_block(graph: Graph):
