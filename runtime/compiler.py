@@ -338,6 +338,13 @@ def _codegen(plan: Plan, order: list[str]) -> None:
     updates += assigns
 
     states = [svar[k] for k in plan.state_keys]
+    # the state slots of each block, in order: (block, first, end)
+    state_runs: list[tuple[str, int, int]] = []
+    for i, (block, _) in enumerate(plan.state_keys):
+        if state_runs and state_runs[-1][0] == block:
+            state_runs[-1] = (block, state_runs[-1][1], i + 1)
+        else:
+            state_runs.append((block, i, i + 1))
     held = [var[k].expr for k in plan.held_keys]
     needs_t = any(fb.rate > 1 for fb in flat.blocks.values())
 
@@ -348,8 +355,8 @@ def _codegen(plan: Plan, order: list[str]) -> None:
             f"{plan.mode} mode",
             *constants,
         ]
-        if states:
-            src.append(f"    {', '.join(states)}, = S")
+        for block, i, j in state_runs:
+            src.append(f"    {', '.join(states[i:j])}, = S[{i}:{j}]  # state of {what[block]}")
         if held:
             src.append(f"    {', '.join(held)}, = H")
         for i, name in enumerate(plan.inputs_used):
@@ -369,8 +376,8 @@ def _codegen(plan: Plan, order: list[str]) -> None:
             + (["# state updates from the inputs of tick t"] + updates if updates else [])
         )
         src += ["        " + ln for ln in body] or ["        pass"]
-        if states:
-            src.append(f"    S[:] = [{', '.join(states)}]")
+        for _, i, j in state_runs:
+            src.append(f"    S[{i}:{j}] = [{', '.join(states[i:j])}]")
         if held:
             src.append(f"    H[:] = [{', '.join(held)}]")
         return "\n".join(src) + "\n"

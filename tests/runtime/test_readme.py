@@ -23,3 +23,14 @@ def test_readme_python_examples_run(section, tmp_path, monkeypatch, capsys):
     assert blocks
     for code in blocks:
         exec(compile(code, f"README.md ({section})", "exec"), {"__name__": "readme"})
+
+
+def test_readme_plan_is_the_plan_the_compiler_writes():
+    from cpgflow.runtime import Graph
+
+    text = README.read_text()
+    example = _python_blocks("In Python")[0]
+    graph = Graph.from_yaml(example.split('Graph.from_yaml("""')[1].split('""")')[0])
+    marker = "The compiled plan of the loop above (`cpgflow validate GRAPH --plan`):\n\n```\n"
+    shown = text[text.index(marker) + len(marker) :].split("```")[0]
+    assert shown == graph.build().source()
