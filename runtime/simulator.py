@@ -113,12 +113,17 @@ class Simulator:
     def reset(self) -> None:
         """Back to tick 0: every block's initial state, generator and resource (a robot back at
         its start pose)."""
+        self._reset()
+
+    def _reset(self, keep: set[str] | frozenset[str] = frozenset()) -> None:
+        """``reset()``, leaving the resources of the blocks in ``keep`` as they are."""
         self.t = 0
         init: dict[str, dict[str, np.ndarray]] = {}
         for name, b in self.blocks.items():
             if name in self._resources:
                 snap, state = self._initial_resource[name]
-                self._resources[name].restore(snap)
+                if name not in keep:
+                    self._resources[name].restore(snap)
                 init[name] = state
             else:
                 init[name] = b.initial_state()
@@ -185,14 +190,7 @@ class Simulator:
         """An independent simulator in the same context: its own graph copy, its own block
         objects and generators, its own resources (a second physics world) restored to this
         one's state."""
-        twin = Simulator.__new__(Simulator)
-        twin.batch, twin.seed, twin.mode = self.batch, self.seed, self.mode
-        twin.extra_probes = list(self.extra_probes)
-        twin.t, twin.partial = 0, None
-        twin._resources, twin._initial_resource = {}, {}
-        twin._graph = self._graph.copy()
-        twin._install(twin._compile(twin._graph))
-        twin._open(twin._plan.resource_keys)
+        twin = Simulator(self._graph, self.batch, self.seed, self.mode, self.extra_probes)
         twin.restore(self.checkpoint())
         return twin
 
@@ -251,13 +249,10 @@ class Simulator:
         old_state, t = self.state, self.t
         old_held = dict(zip(self._plan.held_keys, self._H))
         old_rng = {n: _generator(b).bit_generator.state for n, b in self.blocks.items()}
-        now = {name: res.snapshot() for name, res in keep.items()}
         self._graph = graph
         self._install(plan)
         self._open(reopen)
-        self.reset()
-        for name, snap in now.items():  # reset() put the kept resources back to tick 0: undo that
-            self._resources[name].restore(snap)
+        self._reset(keep=set(keep))  # a kept resource stays where it is (the robot does not jump back)
         self.t = t
         unchanged = {b for b in self.blocks if b in old_state and b not in fresh}
         self.set_state(
