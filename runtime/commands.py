@@ -3,22 +3,28 @@
 A sub-command is a :class:`Command`: a name, a one-line help, a function adding its options to an
 argparse parser and a function running it. Packages add theirs under the entry-point group
 ``cpgflow.commands`` (:mod:`cpgflow.runtime.plugins`); ``cpgflow run`` without a graph runs the
-job declared under ``cpgflow.main``.
+job declared under ``cpgflow.main``. An option that does not apply to what is run is an error,
+not ignored.
 """
 
 from __future__ import annotations
 
 import argparse
+import difflib
 import json
 import sys
+import tempfile
 import time
+import zipfile
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from .errors import CpgflowError, RunError
+from .cliargs import CommandLineError, non_negative_int, option_error, positive_int, seed
+from .errors import CpgflowError, Location, RunError
 from .graph import Graph
 from .sets import apply_sets, parse_set
 
@@ -47,9 +53,61 @@ def add_quiet(p: argparse.ArgumentParser) -> None:
     p.add_argument("--quiet", "-q", action="store_true", help="no progress bar")
 
 
+def add_allow_import(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--allow-import",
+        action="append",
+        default=[],
+        metavar="MODULE",
+        help="a graph may name block types 'MODULE.sub:Class' of this module (repeatable); no other "
+        "module outside the installed block libraries is ever imported",
+    )
+
+
+def allow_imports(args: argparse.Namespace) -> None:
+    """Let the graph files of this command import the modules of ``--allow-import``."""
+    if getattr(args, "allow_import", None):
+        from .registry import allow_import
+
+        allow_import(*args.allow_import)
+
+
 def load_graph(path: str, sets: Sequence[str] = ()) -> Graph:
-    """A graph file with ``--set`` overrides applied."""
+    """A graph file with ``--set`` overrides applied (a bad one is the command line's error)."""
     return apply_sets(Graph.load(path), parse_set(sets))
+
+
+def writable_file(option: str, path: str | Path) -> Path:
+    """``path`` can be written (its folder exists, takes a new file, and it is no folder), checked
+    by making a file next to it: before a run, not after it."""
+    p = Path(path)
+    if p.is_dir():
+        raise option_error(option, path, "is a folder, not a file")
+    folder = p.parent
+    if not folder.is_dir():
+        missing = f"no folder '{folder}'" if not folder.exists() else f"'{folder}' is no folder"
+        raise option_error(option, path, missing)
+    try:
+        with tempfile.TemporaryFile(dir=folder):
+            pass
+    except OSError as exc:
+        raise option_error(option, path, f"cannot write in '{folder}': {exc.strerror or exc}") from None
+    return p
+
+
+def writable_folder(option: str, path: str | Path) -> Path:
+    """``path`` is a folder cpgflow can write in (made if missing), checked before a run."""
+    p = Path(path)
+    if p.exists() and not p.is_dir():
+        raise option_error(option, path, "is a file, not a folder")
+    try:
+        p.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=p):
+            pass
+    except OSError as exc:
+        where = f"'{exc.filename}': " if exc.filename and str(exc.filename) != str(p) else ""
+        raise option_error(option, path, f"cannot write {where}{exc.strerror or exc}") from None
+    return p
 
 
 # ----- validate ---------------------------------------------------------------------------------
@@ -62,12 +120,14 @@ def _args_validate(p: argparse.ArgumentParser) -> None:
         "the blocks and ports)",
     )
     add_set(p)
+    add_allow_import(p)
     add_quiet(p)
 
 
 def _validate(args: argparse.Namespace) -> int:
     from .compiler import compile_plan
 
+    allow_imports(args)
     for path in args.graphs:
         flat = load_graph(path, args.set).validate()
         plan = compile_plan(flat)  # algebraic loops and bad block code are errors of the graph too
@@ -91,11 +151,15 @@ def _args_draw(p: argparse.ArgumentParser) -> None:
     p.add_argument("graph")
     p.add_argument("-o", "--output", required=True, help="output file; the suffix picks the format")
     add_set(p)
+    add_allow_import(p)
     add_quiet(p)
 
 
 def _draw(args: argparse.Namespace) -> int:
-    out = load_graph(args.graph, args.set).draw(args.output)
+    allow_imports(args)
+    graph = load_graph(args.graph, args.set)
+    writable_file("--output", args.output)
+    out = graph.draw(args.output)
     print(f"wrote {out}")
     return 0
 
@@ -104,6 +168,12 @@ DRAW = Command("draw", "write the wiring diagram (.svg .png .dot .mmd)", _args_d
 
 
 # ----- run ----------------------------------------------------------------------------------------
+#: ticks of ``cpgflow run GRAPH`` without --ticks
+DEFAULT_TICKS = 1000
+#: the options of ``cpgflow run GRAPH`` that the main job (no graph) has no use for
+GRAPH_ONLY = {"record": "--record", "probe": "--probe", "input": "--input", "batch": "--batch"}
+
+
 def main_job() -> Command | None:
     """The job ``cpgflow run`` runs without a graph (entry-point group ``cpgflow.main``)."""
     from .plugins import MAIN, declared
@@ -115,51 +185,80 @@ def main_job() -> Command | None:
 def _args_run(p: argparse.ArgumentParser) -> None:
     job = main_job()
     p.add_argument("graph", nargs="?", help="graph file" + (f"; without one: {job.help}" if job else ""))
-    p.add_argument("--ticks", type=int, default=1000)
-    p.add_argument("--record", help="save the probed ports to this .npz")
+    p.add_argument("--ticks", type=non_negative_int, help=f"ticks to run (default {DEFAULT_TICKS})")
+    p.add_argument("--record", help="save the probed ports to this .npz (written while the run goes)")
     p.add_argument(
         "--probe", action="append", default=[], metavar="BLOCK.PORT", help="record this port too (repeatable)"
     )
     p.add_argument("--input", help=".npz with one array per graph input, shape (ticks, [batch,] ...)")
-    p.add_argument("--batch", type=int, default=1, help="independent instances to run at once")
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--batch", type=positive_int, help="independent instances to run at once (default 1)")
+    p.add_argument("--seed", type=seed, default=0, help="random seed, 0 to 4294967295 (default 0)")
     add_set(p)
+    add_allow_import(p)
     add_quiet(p)
     if job is not None:
         group = p.add_argument_group(f"without a graph ({job.name})")
         job.add_arguments(group)
+        # the main job's own options, which a graph run has no use for
+        own = [(a.dest, max(a.option_strings, key=len), a.default) for a in group._group_actions]
+        p.set_defaults(main_only=own)
 
 
-def _load_inputs(path: str | None) -> dict[str, np.ndarray]:
-    if path is None:
-        return {}
-    try:
-        with np.load(path) as z:
-            return {k: z[k] for k in z.files if k not in ("t", "time", "dt")}
-    except (OSError, ValueError) as exc:
-        raise RunError(f"{path}: cannot read inputs: {exc}") from None
+def _given(args: argparse.Namespace, options: Sequence[tuple[str, str, Any]], what: str) -> None:
+    """An option of ``options`` (dest, name, default) given where it does not apply is an error."""
+    for dest, name, default in options:
+        value = getattr(args, dest, default)
+        if value != default and value != [] and value is not None:
+            shown = name if isinstance(value, bool) else f"{name} {_shown(value)}"
+            raise CommandLineError(f"{shown}: {what}")
+
+
+def _shown(value: Any) -> str:
+    if isinstance(value, list):
+        return " ".join(map(_shown, value))
+    return f"{value:g}" if isinstance(value, float) else str(value)
 
 
 def _run(args: argparse.Namespace) -> int:
     if args.graph is None:
         job = main_job()
         if job is None:
-            raise CpgflowError(
+            raise CommandLineError(
                 "no graph given, and no main job is installed (entry point group 'cpgflow.main')"
             )
+        _given(
+            args,
+            [(d, n, None) for d, n in GRAPH_ONLY.items()],
+            f"applies to a graph run (cpgflow run GRAPH), not to the {job.name} (cpgflow run without "
+            "a graph), which records into its run folder (--out)",
+        )
         return job.run(args)
+    _given(
+        args,
+        getattr(args, "main_only", []),
+        "applies to the main job (cpgflow run without a graph), not to a graph; a graph runs --ticks",
+    )
+    allow_imports(args)
     graph = load_graph(args.graph, args.set)
+    flat = graph.validate()
     probes = args.probe or None
     if not graph.probes and not probes and args.record:
-        probes = [str(s) for s in graph.validate().outputs.values()]  # nothing probed: the outputs
-    inputs = _load_inputs(args.input)
-    with graph.build(batch=args.batch, seed=args.seed, probes=probes) as sim:
+        probes = [str(s) for s in flat.outputs.values()]  # nothing probed: the outputs
+    inputs = load_inputs(args.input, sorted(flat.inputs)) if args.input else {}
+    ticks = DEFAULT_TICKS if args.ticks is None else args.ticks
+    batch = args.batch or 1
+    record = writable_file("--record", _npz(args.record)) if args.record else None
+    with graph.build(batch=batch, seed=args.seed, probes=probes) as sim:
         start = time.perf_counter()
         try:
-            rec = sim.run(args.ticks, inputs=inputs, progress=False if args.quiet else "run")
+            rec = sim.run(ticks, inputs=inputs, progress=False if args.quiet else "run", record=bool(record))
+        except RunError as exc:
+            if sim.t == 0 and args.input and "graph input '" in exc.message:
+                raise RunError(exc.message, Location(args.input)) from None
+            raise
         except BaseException:
-            if args.record and sim.partial is not None and sim.partial.ticks:
-                path = sim.partial.save(args.record)
+            if record and sim.partial is not None and sim.partial.ticks:
+                path = sim.partial.save(record)
                 print(
                     f"run stopped at tick {sim.t}; kept the {sim.partial.ticks} ticks recorded "
                     f"so far in {path}",
@@ -167,15 +266,68 @@ def _run(args: argparse.Namespace) -> int:
                 )
             raise
     elapsed = time.perf_counter() - start
-    per_tick = elapsed / max(args.ticks, 1) * 1e6
+    per_tick = elapsed / max(ticks, 1) * 1e6
     print(
-        f"ran {args.ticks} ticks x {args.batch} instance(s) of '{graph.label}' in {elapsed:.3f} s "
+        f"ran {ticks} ticks x {batch} instance(s) of '{graph.label}' in {elapsed:.3f} s "
         f"({per_tick:.2f} us/tick)"
     )
-    if args.record:
-        path = rec.save(args.record)
+    if record:
+        path = rec.save(record)
         print(f"recorded {', '.join(rec) or 'nothing'} -> {path}")
     return 0
+
+
+def _npz(path: str) -> Path:
+    """The file ``Recording.save(path)`` writes."""
+    p = Path(path)
+    return p if p.suffix == ".npz" else Path(f"{p}.npz")
+
+
+def load_inputs(path: str, names: Sequence[str]) -> dict[str, np.ndarray]:
+    """The arrays of an ``--input`` archive (``np.savez(path, NAME=array, ...)``), one per graph
+    input of ``names`` (``t``, ``time``, ``dt`` of a recording are left out); any fault is an
+    error naming the file and the key."""
+    p = Path(path)
+    if not p.exists():
+        raise option_error("--input", path, "no such file")
+    if not p.is_file():
+        raise option_error("--input", path, "is not a regular file")
+    where = Location(str(path))
+    try:
+        z = np.load(p, allow_pickle=False)
+    except (OSError, ValueError, EOFError, zipfile.BadZipFile) as exc:
+        reason = "the file is empty" if p.stat().st_size == 0 else str(exc).split("\n")[0]
+        raise RunError(f"not an .npz archive of arrays (np.savez): {reason}", where) from None
+    if isinstance(z, np.ndarray):
+        raise RunError(
+            "a single .npy array; --input takes an .npz archive with one array per graph input "
+            f"(np.savez(path, NAME=array)); the graph's inputs: {', '.join(names) or 'none'}",
+            where,
+        )
+    out = {}
+    with z:
+        for key in z.files:
+            if key in ("t", "time", "dt"):
+                continue
+            if key not in names:
+                close = difflib.get_close_matches(key, names, n=1)
+                hint = f" — did you mean '{close[0]}'?" if close else ""
+                raise RunError(
+                    f"key '{key}' is no input of the graph{hint} (its inputs: {', '.join(names) or 'none'})",
+                    where,
+                )
+            try:
+                arr = z[key]
+            except (OSError, ValueError, EOFError, zipfile.BadZipFile) as exc:
+                raise RunError(f"key '{key}': cannot read its array: {exc}", where) from None
+            if arr.dtype.kind not in "biuf":
+                raise RunError(f"key '{key}': holds {arr.dtype} values; an input is numbers", where)
+            if arr.dtype.kind == "f" and not np.isfinite(arr).all():
+                first = np.argwhere(~np.isfinite(arr))[0]
+                index = tuple(int(i) for i in first)
+                raise RunError(f"key '{key}': non-finite value {arr[index]} at index {index}", where)
+            out[key] = arr
+    return out
 
 
 RUN = Command("run", "run a graph for N ticks (no graph: the main job)", _args_run, _run)
@@ -201,8 +353,16 @@ def _args_blocks(p: argparse.ArgumentParser) -> None:
 def _blocks(args: argparse.Namespace) -> int:
     from .registry import registered
 
+    types = registered()
+    for name in args.names:
+        if name not in types:
+            close = difflib.get_close_matches(name, list(types), n=3)
+            hint = f" — did you mean {' or '.join(repr(c) for c in close)}?" if close else ""
+            raise CommandLineError(f"blocks {name}: unknown block type '{name}'{hint}")
     rows = []
-    for name, cls in registered().items():
+    for name, cls in types.items():
+        if args.names and name not in args.names:
+            continue
         try:
             info = cls().describe()
         except CpgflowError:
@@ -230,11 +390,9 @@ def _blocks(args: argparse.Namespace) -> int:
         }
         rows.append(info)
     if args.json:
-        print(json.dumps(rows, indent=2, default=str))
+        print(json.dumps(rows, indent=2, default=str, allow_nan=False))
         return 0
     for info in rows:
-        if args.names and info["type"] not in args.names:
-            continue
         print(f"{info['type']}: {info['doc']}")
         if info.get("note"):
             print(f"  ({info['note']})")

@@ -5,6 +5,9 @@ list and ``world=flat`` a string::
 
     from cpgflow.runtime import Graph, apply_sets, parse_set
     g = apply_sets(Graph.load("amos_wd06.yaml"), parse_set(["gait.selector.force=4"]))
+
+Both report a bad item as the command line's fault, with the item as it was written:
+``command line: --set gain.kk=1: block 'gain' (Gain) has no parameter 'kk' ...``.
 """
 
 from __future__ import annotations
@@ -14,33 +17,50 @@ from typing import TYPE_CHECKING, Any
 
 import yaml
 
+from .cliargs import CommandLineError
 from .errors import CpgflowError
 
 if TYPE_CHECKING:
     from .graph import Graph
 
-#: one override: the dotted parameter path and its value
-Override = tuple[str, Any]
+
+class Override(tuple):
+    """One override, ``(target, value)``: the dotted parameter path and its value; ``text`` is
+    the item as the command line wrote it."""
+
+    text: str
+
+    def __new__(cls, target: str, value: Any, text: str | None = None) -> Override:
+        self = super().__new__(cls, (target, value))
+        self.text = text if text is not None else f"{target}={value}"
+        return self
 
 
 def parse_set(items: Iterable[str]) -> list[Override]:
-    """``["a.b.k=0.8", ...]`` -> ``[("a.b.k", 0.8), ...]``; a malformed item is a CpgflowError."""
+    """``["a.b.k=0.8", ...]`` -> ``[("a.b.k", 0.8), ...]``; a malformed item is a CommandLineError."""
     out = []
     for item in items:
         target, eq, raw = item.partition("=")
         target = target.strip()
-        if not eq or "." not in target:
-            raise CpgflowError(f"--set {item!r}: expected block.param=value")
+        head, dot, param = target.rpartition(".")
+        if not eq or not dot or not head or not param:
+            raise CommandLineError(f"--set {item}: expected BLOCK.PARAM=VALUE")
         try:
             value = yaml.safe_load(raw)
         except yaml.YAMLError:
-            value = raw
-        out.append((target, value))
+            value = raw  # a string YAML cannot read (a Windows path, ...) stays a string
+        out.append(Override(target, value, item))
     return out
 
 
-def apply_sets(graph: Graph, sets: Sequence[Override]) -> Graph:
-    """Set every override on ``graph`` (in place, checked as ``Graph.set_param`` checks); returns it."""
-    for target, value in sets:
-        graph.set_param(target, value)
+def apply_sets(graph: Graph, sets: Sequence[tuple[str, Any]]) -> Graph:
+    """Set every override on ``graph`` (in place, checked as ``Graph.set_param`` checks); returns
+    it. A rejected override is a CommandLineError naming the item, not a place in a graph file."""
+    for item in sets:
+        target, value = item
+        try:
+            graph.set_param(target, value)
+        except CpgflowError as exc:
+            text = getattr(item, "text", f"{target}={value}")
+            raise CommandLineError(f"--set {text}: {exc.message}") from None
     return graph
