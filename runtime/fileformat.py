@@ -16,15 +16,38 @@ input of the graph itself)::
 from __future__ import annotations
 
 import json
-from typing import Any, Literal
+import math
+from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic import (
+    BaseModel,
+    BeforeValidator,
+    ConfigDict,
+    Field,
+    StrictInt,
+    field_validator,
+    model_validator,
+)
 
 NAME_PATTERN = r"^[A-Za-z_][A-Za-z0-9_]*$"
 REF_PATTERN = r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)+$"
 RESERVED = {"inputs"}
 #: the ``inputs:`` key that connects every remaining input by name: ``{"*": robot}``
 ALL_INPUTS = "*"
+
+
+def _number(value: Any) -> Any:
+    """A number as the file wrote it: a bool (``true``) or a string (``"2"``) is not one, nor is
+    NaN or infinity."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ValueError(f"must be a number, got {value!r}")
+    if not math.isfinite(value):
+        raise ValueError(f"must be a finite number, got {value!r}")
+    return value
+
+
+#: a finite float written as a number (an int is one, a bool is not)
+Number = Annotated[float, BeforeValidator(_number)]
 
 
 class InputSpec(BaseModel):
@@ -34,7 +57,9 @@ class InputSpec(BaseModel):
     dtype: Literal["float64", "int64", "bool"] | None = Field(
         None, description="float64, int64 or bool; inferred from consumers if omitted"
     )
-    shape: list[int] | None = Field(None, description="per-instance shape; inferred if omitted")
+    shape: list[Annotated[StrictInt, Field(ge=0)]] | None = Field(
+        None, description="per-instance shape; inferred if omitted"
+    )
     default: Any = Field(None, description="value used when nothing drives this input")
     unit: str | None = None
     doc: str | None = None
@@ -57,7 +82,7 @@ class BlockSpec(BaseModel):
         "'*' -> a block name (or 'inputs'): every other input from the "
         "same-named output of that block",
     )
-    rate: int | None = Field(
+    rate: StrictInt | None = Field(
         None,
         ge=1,
         description="update every `rate` ticks of the base clock and hold "
@@ -101,7 +126,7 @@ class GraphSpec(BaseModel):
     remove: list[str] = Field(default_factory=list, description="with extends: base blocks to drop")
     name: str | None = None
     doc: str | None = None
-    dt: float | None = Field(None, gt=0, description="seconds per tick of the base clock")
+    dt: Number | None = Field(None, gt=0, description="seconds per tick of the base clock")
     inputs: dict[str, InputSpec | None] = Field(default_factory=dict)
     outputs: dict[str, str] = Field(default_factory=dict, description="exposed output -> 'block.port'")
     blocks: dict[str, BlockSpec] = Field(default_factory=dict)

@@ -8,6 +8,7 @@ YAML: ``Graph.load(path).save(path2)`` writes the same graph back.
 from __future__ import annotations
 
 import copy
+import difflib
 import re
 from pathlib import Path
 from typing import Any, Literal
@@ -15,7 +16,7 @@ from typing import Any, Literal
 from pydantic import ValidationError
 
 from .block import Block
-from .errors import GraphError, Location
+from .errors import GraphError, Location, ParameterError
 from .fileformat import NAME_PATTERN, RESERVED, GraphSpec, InputSpec
 from .files import write_atomic
 from .flatten import FlatGraph, flatten
@@ -24,6 +25,9 @@ from .plugins import find_graph, is_shipped
 from .registry import resolve, type_path
 from .simulator import Simulator
 from .yamlio import Positions, dump_yaml, load_yaml, load_yaml_file
+
+#: the names an included graph file (``graph:``, ``extends:``) may have
+GRAPH_SUFFIXES = (".yaml", ".yml")
 
 
 class Graph:
@@ -44,6 +48,8 @@ class Graph:
     @classmethod
     def load(cls, path: str | Path) -> Graph:
         """Load a graph file; a bare name like ``amos_wd06.yaml`` also finds the shipped graphs."""
+        if str(path) == "":
+            raise GraphError("graph file: the path is empty")
         p = Path(path)
         if not p.exists() and not p.is_absolute():
             p = find_graph(p) or p
@@ -57,12 +63,17 @@ class Graph:
 
     @classmethod
     def from_data(cls, data: Any, pos: Positions, path: Path, _stack: tuple = ()) -> Graph:
+        if data is None:
+            raise GraphError("the graph file has no blocks (it is empty or holds only comments)", pos.at(()))
         if not isinstance(data, dict):
             raise GraphError("a graph file must be a mapping with 'blocks:'", pos.at(()))
         try:
             spec = GraphSpec.model_validate(data)
         except ValidationError as exc:
             raise _spec_error(exc, pos) from None
+        if not spec.blocks and spec.extends is None:
+            where = pos.at(("blocks",), key=True) if "blocks" in data else pos.at(())
+            raise GraphError("the graph has no blocks: list them under 'blocks:'", where)
         stack = _stack + (path.resolve(),)
         if spec.extends is not None:
             g = _load_graph_file(spec.extends, path, pos.at(("extends",)), stack)
@@ -207,19 +218,74 @@ class Graph:
         return self
 
     def set_param(self, target: str, value: Any) -> Graph:
-        """Set 'block.param' (or 'sub.block.param' inside a subgraph, kept as an override)."""
-        node_name, _, rest = target.partition(".")
-        if not rest:
-            raise GraphError(f"'{target}' is not 'block.param'")
-        node = self._node(node_name)
+        """Set 'block.param' (or 'sub.block.param' inside a subgraph, kept as an override).
+
+        The value is checked now, completely: the member exists, the block type has the
+        parameter ("did you mean" if not), and the block's parameters with it are valid — as the
+        member will run it, with the overrides already set on the way to it. The error is a
+        :class:`ParameterError` naming the block path, with no location (the value came from
+        code or the command line, not from a graph file)."""
+        if not isinstance(target, str):
+            raise ParameterError(f"a parameter is named 'block.param', got {target!r}")
+        member, _, param = target.rpartition(".")
+        if not member or not param:
+            raise ParameterError(f"'{target}' is not 'block.param'")
+        chain = self._member_chain(member)
+        node = chain[-1][1]
         if node.is_subgraph:
-            node.subgraph.find_block(rest.rpartition(".")[0])  # raises on unknown member
-            node.params[rest] = value
-            return self
-        trial = {**node.params, rest: value}
-        node.block_class().validate_params(trial)
-        node.params = trial
+            raise ParameterError(
+                f"'{member}' is a subgraph, not a block: name one of its blocks "
+                f"({', '.join(node.subgraph.nodes)}) in '{member}.BLOCK.{param}'"
+            )
+        cls = node.block_class()
+        fields = cls.Params.model_fields
+        if param not in fields:
+            close = difflib.get_close_matches(param, list(fields), n=1)
+            hint = (
+                f" — did you mean '{close[0]}'?"
+                if close
+                else f" (its parameters: {', '.join(fields) or 'none'})"
+            )
+            raise ParameterError(f"block '{member}': {cls.__name__} has no parameter '{param}'{hint}")
+        effective = dict(node.params)
+        for depth in range(len(chain) - 2, -1, -1):  # inner overrides first, the outer ones win
+            rel = ".".join(name for name, _ in chain[depth + 1 :])
+            owner = chain[depth][1]
+            effective.update(
+                {
+                    k[len(rel) + 1 :]: v
+                    for k, v in owner.params.items()
+                    if k.startswith(rel + ".") and "." not in k[len(rel) + 1 :]
+                }
+            )
+        effective[param] = value
+        try:
+            cls.validate_params(effective)
+        except ParameterError as exc:
+            raise ParameterError(f"block '{member}': {exc.message}") from None
+        top_name, _, rest = target.partition(".")
+        top = self.nodes[top_name]
+        top.params = {**top.params, rest: value}
         return self
+
+    def _member_chain(self, path: str) -> list[tuple[str, Node]]:
+        """The nodes on the way to the member at dotted ``path``, outermost first."""
+        chain: list[tuple[str, Node]] = []
+        graph, walked = self, []
+        for name in path.split("."):
+            if chain and not chain[-1][1].is_subgraph:
+                raise ParameterError(f"'{'.'.join(walked)}' is a block, not a subgraph (in '{path}')")
+            if name not in graph.nodes:
+                close = difflib.get_close_matches(name, list(graph.nodes), n=1)
+                hint = f" — did you mean '{close[0]}'?" if close else ""
+                where = f"subgraph '{'.'.join(walked)}'" if walked else f"graph '{self.label}'"
+                raise ParameterError(f"no block named '{name}' in {where}{hint}")
+            node = graph.nodes[name]
+            chain.append((name, node))
+            walked.append(name)
+            if node.is_subgraph:
+                graph = node.subgraph
+        return chain
 
     def replace(
         self, name: str, block: str | type[Block] | Block, params: dict[str, Any] | None = None
@@ -437,13 +503,20 @@ def _check_name(name: Any, where: Location | None, what: str) -> None:
 
 
 def _load_graph_file(file: str, including: Path, where: Location | None, stack: tuple) -> Graph:
-    """A subgraph or base graph named in ``including``: next to it, else among the shipped graphs."""
+    """A subgraph or base graph named in ``including``: next to it, else among the shipped graphs.
+
+    Only a regular file named ``*.yaml`` or ``*.yml`` is read (``graph: /proc/meminfo`` or a
+    directory is an error at ``where``, the line that names it)."""
+    if file == "":
+        raise GraphError("graph file: the path is empty", where)
+    if Path(file).suffix.lower() not in GRAPH_SUFFIXES:
+        raise GraphError(f"'{file}' is not a graph file: its name must end in .yaml or .yml", where)
     for cand in (including.parent / file, find_graph(file)):
-        if cand is not None and cand.exists():
+        if cand is not None and (cand.exists() or cand.is_symlink()):
             if cand.resolve() in stack:
                 chain = " -> ".join(p.name for p in stack + (cand.resolve(),))
                 raise GraphError(f"graph include cycle: {chain}", where)
-            data, pos = load_yaml_file(cand)
+            data, pos = load_yaml_file(cand, where=where)
             return Graph.from_data(data, pos, cand, stack)
     raise GraphError(
         f"graph file '{file}' not found (looked in {including.parent} and the shipped graphs)", where
@@ -468,5 +541,7 @@ def _spec_error(exc: ValidationError, pos: Positions) -> GraphError:
             )
         else:
             msg = err["msg"].removeprefix("Value error, ")
+            if isinstance(err.get("input"), bool) and "number" not in msg:
+                msg += f" (got {str(err['input']).lower()}: a boolean is not a number)"
             errors.append(GraphError(f"{what}: {msg}", pos.at(path)))
     return errors[0] if len(errors) == 1 else ErrorList(errors)

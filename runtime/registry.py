@@ -4,12 +4,23 @@ Short type names come from the block libraries declared under the entry-point gr
 ``cpgflow.blocks`` (:mod:`cpgflow.runtime.plugins`): cpgflow's own, and any plug-in package's. A
 library is imported only when a name is not found among the libraries already imported, so a
 graph of core blocks never imports the robot library.
+
+A graph file may also name a class by its import path, ``type: "package.module:Class"``. Safe by
+default: such a module is imported only if it is a declared block library or one of its
+submodules, or if the user trusts it — :func:`allow_import` (the CLI's ``--allow-import MOD``)
+or the environment variable :data:`ALLOW_IMPORT_ENV` (``CPGFLOW_ALLOW_IMPORT=mylab,other.mod``).
+A module the process has already imported is looked up without a check: no code runs (a class
+defined by the script or test that built the graph is found again when its saved file is loaded).
+Validating a graph someone sent you therefore never runs code you have not chosen to trust.
 """
 
 from __future__ import annotations
 
 import difflib
 import importlib
+import os
+import re
+import sys
 
 from .block import Block
 from .errors import GraphError
@@ -17,6 +28,11 @@ from .plugins import BLOCKS, declared
 
 _REGISTRY: dict[str, type[Block]] = {}
 _LOADED: set[str] = set()
+_ALLOWED: set[str] = set()
+
+#: the environment variable of trusted module prefixes, comma-separated
+ALLOW_IMPORT_ENV = "CPGFLOW_ALLOW_IMPORT"
+_MODULE = re.compile(r"[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*")
 
 
 def register(cls: type[Block]) -> type[Block]:
@@ -55,17 +71,62 @@ def registered() -> dict[str, type[Block]]:
     return dict(sorted(_REGISTRY.items()))
 
 
+def allow_import(*prefixes: str) -> None:
+    """Trust the modules ``prefixes`` (and their submodules) as block libraries: a graph file's
+    ``type: "prefix.module:Class"`` may then import them. ``allow_import("mylab")`` trusts
+    ``mylab`` and ``mylab.blocks``, not ``mylab2``. A prefix must be an absolute dotted module
+    name; anything else is a :class:`GraphError`. Trust lasts for the process."""
+    for prefix in prefixes:
+        if not isinstance(prefix, str) or not _MODULE.fullmatch(prefix):
+            raise GraphError(
+                f"cannot allow imports of {prefix!r}: expected a module name such as 'mylab.blocks'"
+            )
+    _ALLOWED.update(prefixes)
+
+
+def allowed_imports() -> set[str]:
+    """The trusted module prefixes: the declared block libraries, those given to
+    :func:`allow_import`, and those of the environment variable :data:`ALLOW_IMPORT_ENV`."""
+    env = {p.strip() for p in os.environ.get(ALLOW_IMPORT_ENV, "").split(",") if p.strip()}
+    return set(libraries().values()) | _ALLOWED | {p for p in env if _MODULE.fullmatch(p)}
+
+
+def _trusted(module_name: str) -> bool:
+    return any(module_name == p or module_name.startswith(p + ".") for p in allowed_imports())
+
+
+def _import_path(type_name: str) -> tuple[str, str]:
+    """'package.module:Class' -> ('package.module', 'Class'), checked for form."""
+    module_name, _, attr = type_name.partition(":")
+    if not _MODULE.fullmatch(module_name) or not _MODULE.fullmatch(attr):
+        raise GraphError(
+            f"block type '{type_name}' is neither a registered name nor an import path "
+            f"'package.module:Class' (absolute module, one ':', a class name)"
+        )
+    return module_name, attr
+
+
 def resolve(type_name: str) -> type[Block]:
     """The class for ``type_name``: a registered name or ``package.module:ClassName``."""
+    if not isinstance(type_name, str) or not type_name:
+        raise GraphError(f"block type must be a name, got {type_name!r}")
     if ":" in type_name:
-        module_name, _, attr = type_name.partition(":")
+        module_name, attr = _import_path(type_name)
+        if module_name not in sys.modules and not _trusted(module_name):
+            raise GraphError(
+                f"block type '{type_name}': module '{module_name}' is not a registered block library; "
+                f"pass --allow-import {module_name} to trust it (or set {ALLOW_IMPORT_ENV})"
+            )
         try:
             module = importlib.import_module(module_name)
-        except ImportError as exc:
+        except Exception as exc:  # an ImportError, or whatever the module raises as it runs
             raise GraphError(
-                f"cannot import module '{module_name}' for block type '{type_name}': {exc}"
+                f"cannot import module '{module_name}' for block type '{type_name}': "
+                f"{type(exc).__name__}: {exc}"
             ) from None
-        cls = getattr(module, attr, None)
+        cls = module
+        for part in attr.split("."):
+            cls = getattr(cls, part, None)
         if cls is None:
             raise GraphError(f"module '{module_name}' has no class '{attr}'")
         if not (isinstance(cls, type) and issubclass(cls, Block)):
