@@ -316,7 +316,8 @@ def _codegen(plan: Plan, order: list[str]) -> None:
             if s in dep:
                 dep.add_edge(reader, s)  # the reader must update before s overwrites its state
     try:
-        upd_order = list(nx.lexicographical_topological_sort(dep, key=stateful.index))
+        rank = {name: i for i, name in enumerate(stateful)}  # not stateful.index: quadratic
+        upd_order = list(nx.lexicographical_topological_sort(dep, key=rank.__getitem__))
         direct = True
     except nx.NetworkXUnfeasible:
         upd_order, direct = stateful, False

@@ -31,8 +31,10 @@ def block_order(flat: FlatGraph) -> list[str]:
             if sp.state is None:
                 g.add_edge(src.name, name, ports=(src.port, port))
     try:
-        # lexicographic tie-break keeps the order (and thus the generated code) deterministic
-        return list(nx.lexicographical_topological_sort(g, key=list(flat.blocks).index))
+        # lexicographic tie-break keeps the order (and thus the generated code) deterministic;
+        # the key is a dict lookup: list.index here made validation quadratic in the block count
+        rank = {name: i for i, name in enumerate(flat.blocks)}
+        return list(nx.lexicographical_topological_sort(g, key=rank.__getitem__))
     except nx.NetworkXUnfeasible:
         cycle = nx.find_cycle(g)
         message, (dst, port) = _loop_message(flat, cycle)
