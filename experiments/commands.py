@@ -10,11 +10,13 @@ import argparse
 import time
 from pathlib import Path
 
-from cpgflow.runtime.commands import Command
+from cpgflow.runtime.cliargs import non_negative_float
+from cpgflow.runtime.commands import Command, writable_folder
 
 
 # ----- experiment ---------------------------------------------------------------------------------
 def _args_experiment(sp: argparse.ArgumentParser) -> None:
+    from .options import strict
     from .registry import load_all
 
     esub = sp.add_subparsers(dest="experiment", required=True)
@@ -23,6 +25,7 @@ def _args_experiment(sp: argparse.ArgumentParser) -> None:
         ep.add_argument("--out", type=Path, default=Path("runs") / name, help="output folder")
         ep.add_argument("--quiet", "-q", action="store_true", help="no progress bar")
         exp.add_arguments(ep)
+        strict(ep)
         ep.set_defaults(experiment_obj=exp)
 
 
@@ -30,7 +33,7 @@ def _experiment(args: argparse.Namespace) -> int:
     exp = args.experiment_obj
     start = time.perf_counter()
     if getattr(args, "out", None):
-        Path(args.out).mkdir(parents=True, exist_ok=True)  # before the work: a bad --out fails at once
+        writable_folder("--out", args.out)  # before the work: a bad --out fails at once
     code = exp.run(args)
     if not args.quiet:
         print(f"{exp.name}: done in {time.perf_counter() - start:.1f} s, results in {args.out}")
@@ -65,7 +68,9 @@ SCENARIO = Command(
 def _args_main(g) -> None:
     g.add_argument("--out", help="output folder (default runs/main)")
     g.add_argument("--world", help="a shipped world or a world YAML file (default parcours)")
-    g.add_argument("--seconds", type=float, help="simulated seconds (default 600)")
+    g.add_argument(
+        "--seconds", type=non_negative_float, help="simulated seconds (default 600; or give --ticks)"
+    )
     g.add_argument("--gui", action="store_true", help="show the pybullet window")
 
 

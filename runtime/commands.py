@@ -66,10 +66,13 @@ def add_allow_import(p: argparse.ArgumentParser) -> None:
 
 def allow_imports(args: argparse.Namespace) -> None:
     """Let the graph files of this command import the modules of ``--allow-import``."""
-    if getattr(args, "allow_import", None):
-        from .registry import allow_import
+    from .registry import allow_import
 
-        allow_import(*args.allow_import)
+    for module in getattr(args, "allow_import", None) or ():
+        try:
+            allow_import(module)
+        except CpgflowError as exc:
+            raise option_error("--allow-import", module, exc.message) from None
 
 
 def load_graph(path: str, sets: Sequence[str] = ()) -> Graph:
