@@ -85,6 +85,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     _no_cwd_on_path()
     try:
         args = build_parser(argv).parse_args(argv)
+        args.argv = ["cpgflow", *argv]  # a run folder keeps the command line it was made by
         return int(args.func(args) or 0)
     except SystemExit as exc:  # --help, --version
         return exc.code if isinstance(exc.code, int) else 0

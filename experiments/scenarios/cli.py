@@ -3,8 +3,11 @@
 from __future__ import annotations
 
 import argparse
+import difflib
 import json
 from pathlib import Path
+
+from cpgflow.runtime.cliargs import CommandLineError, seed
 
 from .model import SCENARIOS
 from .plots import plot_run
@@ -14,7 +17,7 @@ from .runner import run_scenario, verdict
 def add_arguments(sp: argparse.ArgumentParser) -> None:
     sp.add_argument("name", nargs="?", help="the scenario (see --list)")
     sp.add_argument("--list", action="store_true", help="list the scenarios and exit")
-    sp.add_argument("--seed", type=int, default=0, help="sensor-noise seed (default 0)")
+    sp.add_argument("--seed", type=seed, default=0, help="sensor-noise seed (default 0)")
     sp.add_argument(
         "--out",
         type=Path,
@@ -44,12 +47,20 @@ def main(args: argparse.Namespace) -> int:
         for sc in SCENARIOS.values():
             print(f"{sc.name:{width}s}  {sc.row}: {sc.expect} ({sc.world}, {sc.seconds:g} s)")
         return 0
-    from cpgflow.runtime import parse_set
+    from cpgflow.runtime import Graph, apply_sets, parse_set
+    from cpgflow.runtime.commands import writable_folder
     from cpgflow.runtime.files import write_atomic
 
-    args.out.mkdir(parents=True, exist_ok=True)  # before the run: a bad --out fails at once
+    from ..closed_loop import GRAPH
+
+    if args.name not in SCENARIOS:
+        close = difflib.get_close_matches(args.name, list(SCENARIOS), n=1)
+        hint = f" — did you mean '{close[0]}'?" if close else f" (scenarios: {', '.join(SCENARIOS)})"
+        raise CommandLineError(f"scenario {args.name}: no such scenario{hint}")
+    writable_folder("--out", args.out)  # before the run: a bad --out fails at once
     stem = f"{args.name}" if args.seed == 0 else f"{args.name}_seed{args.seed}"
     sets = parse_set(args.set)
+    apply_sets(Graph.load(GRAPH), sets)  # a bad --set is the command line's error, before any physics
     npz = args.out / f"{stem}.npz" if args.recording else None
     run = run_scenario(args.name, args.seed, sets, progress=not args.quiet, keep_partial=npz, gui=args.gui)
     if npz is not None:
