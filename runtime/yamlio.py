@@ -19,7 +19,10 @@ import stat
 from typing import Any
 
 import yaml
+from yaml.composer import Composer
+from yaml.constructor import SafeConstructor
 from yaml.reader import Reader
+from yaml.resolver import Resolver
 
 from .errors import GraphError, Location
 
@@ -91,7 +94,21 @@ class _Alias(yaml.Node):
         self.name = name
 
 
-class _Loader(yaml.SafeLoader):
+try:  # libyaml's scanner and parser: fast, and linear in the nesting (pyyaml's flow scanner is not)
+    from yaml._yaml import CParser as _Parser
+
+    class _Base(Composer, _Parser, SafeConstructor, Resolver):  # type: ignore[misc]
+        def __init__(self, stream: str):
+            _Parser.__init__(self, stream)
+            SafeConstructor.__init__(self)
+            Resolver.__init__(self)
+            Composer.__init__(self)
+
+except ImportError:  # pragma: no cover - PyYAML built without libyaml
+    _Base = yaml.SafeLoader  # type: ignore[misc, assignment]
+
+
+class _Loader(_Base):
     """A safe loader whose composer keeps aliases as :class:`_Alias` (so an expansion can name the
     line of its alias) and refuses to nest deeper than :data:`MAX_DEPTH` (its recursion is
     Python's own: 5,000 levels would overflow the interpreter's stack)."""
@@ -131,6 +148,8 @@ class _Builder:
         self.alias_nodes = 0
         self.alias: _Alias | None = None  # the outermost alias being expanded
         self.active: set[int] = set()  # ids of the collections being built (a cycle is a recursive alias)
+        self.sizes: dict[int, int] = {}  # id of a collection -> the values it expands to
+        self.sizing: set[int] = set()
 
     def where(self, node: yaml.Node) -> Location:
         return Location(self.pos.file, *_mark(node))
@@ -144,14 +163,6 @@ class _Builder:
                 f"the document holds more than {MAX_NODES:,} values (the limit, yamlio.MAX_NODES)",
                 self.where(node),
             )
-        if self.alias is not None:
-            self.alias_nodes += 1
-            if self.alias_nodes > MAX_ALIAS_NODES:
-                raise GraphError(
-                    f"alias '*{self.alias.name}' expands the document by more than {MAX_ALIAS_NODES:,} "
-                    f"values (the limit, yamlio.MAX_ALIAS_NODES): an alias bomb?",
-                    self.where(self.alias),
-                )
         if len(path) > MAX_DEPTH:
             at = self.alias if self.alias is not None else node
             raise GraphError(
@@ -183,6 +194,54 @@ class _Builder:
             self.alias = outer
         self.pos.values[path] = _mark(node)
         return value
+
+    def check_aliases(self, node: yaml.Node, depth: int = 0) -> None:
+        """Refuse, before anything is built, a document whose aliases expand it by more than
+        :data:`MAX_ALIAS_NODES` values: the error names the alias (in document order) at which
+        the expansion passes the limit. Linear in the text: each anchor is sized once."""
+        if isinstance(node, _Alias):
+            self.alias_nodes += self._size(node.value, node, depth)
+            if self.alias_nodes > MAX_ALIAS_NODES:
+                raise GraphError(
+                    f"alias '*{node.name}' expands the document by more than {MAX_ALIAS_NODES:,} values "
+                    f"(the limit, yamlio.MAX_ALIAS_NODES): an alias bomb?",
+                    self.where(node),
+                )
+        elif isinstance(node, yaml.SequenceNode):
+            for child in node.value:
+                self.check_aliases(child, depth + 1)
+        elif isinstance(node, yaml.MappingNode):
+            for key, value in node.value:
+                self.check_aliases(key, depth + 1)
+                self.check_aliases(value, depth + 1)
+
+    def _size(self, node: yaml.Node, alias: _Alias, depth: int) -> int:
+        """How many values ``node`` expands to, aliases included (memoised: each anchor is
+        sized once, so sizing a bomb is linear in its text)."""
+        node = _target(node)
+        if depth > MAX_DEPTH:
+            raise GraphError(
+                f"nested more than {MAX_DEPTH} levels deep once aliases are expanded "
+                f"(the limit, yamlio.MAX_DEPTH)",
+                self.where(alias),
+            )
+        if isinstance(node, yaml.ScalarNode):
+            return 1
+        known = self.sizes.get(id(node))
+        if known is not None:
+            return known
+        if id(node) in self.sizing:
+            raise GraphError(f"recursive alias '*{alias.name}': it refers to itself", self.where(alias))
+        self.sizing.add(id(node))
+        children = node.value if isinstance(node, yaml.SequenceNode) else [n for kv in node.value for n in kv]
+        total = 1
+        for child in children:
+            total += self._size(child, alias, depth + 1)
+            if total > MAX_ALIAS_NODES:
+                break  # large enough to refuse; no need to count on
+        self.sizing.discard(id(node))
+        self.sizes[id(node)] = total
+        return total
 
     def _scalar(self, node: yaml.ScalarNode) -> Any:
         try:
@@ -302,11 +361,17 @@ def load_yaml(text: str, file: str) -> tuple[Any, Positions]:
         node = loader.get_single_node()
         if node is None:
             return None, pos
-        return _Builder(loader, pos).build(node, ()), pos
+        builder = _Builder(loader, pos)
+        builder.check_aliases(node)
+        return builder.build(node, ()), pos
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         where = Location(file, mark.line + 1, mark.column + 1) if mark else Location(file)
-        raise GraphError(f"invalid YAML: {exc.problem or exc.context}", where) from None
+        problem = exc.problem or exc.context
+        if problem == "exceeded maximum nesting depth":  # libyaml's own limit (1,000) came first
+            problem = f"nested more than {MAX_DEPTH} levels deep (the limit, yamlio.MAX_DEPTH)"
+            raise GraphError(problem, where) from None
+        raise GraphError(f"invalid YAML: {problem}", where) from None
     except yaml.YAMLError as exc:  # a reader error: check_text lets none through, but be sure
         raise GraphError(f"invalid YAML: {exc}", Location(file)) from None
     finally:
