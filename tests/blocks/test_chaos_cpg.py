@@ -105,11 +105,33 @@ def test_a_run_keeps_its_initial_state_and_a_change_of_period_restarts_the_gait(
 
 
 def test_control_acts_every_p_plus_one_ticks():
+    """p = 4: the counter runs 0..4, so control acts on the updates into ticks 5, 10, 15, ...
+    (counted by hand, spec §1), and each of those ticks moves the state off the free network's."""
     rec = run([4], 60)
     ticks = np.flatnonzero(rec["cpg.control"][:, 0])
-    assert np.all(np.diff(ticks) == 5)
+    assert ticks.tolist() == list(range(5, 60, 5))
     mu = rec["cpg.mu"][:, 0]
-    assert np.all(np.flatnonzero(np.diff(mu)) + 1 == ticks)  # μ changes only on control ticks
+    assert np.flatnonzero(np.diff(mu)).tolist() == (ticks - 1).tolist()  # μ adapts on each, only then
+    assert np.all(mu[ticks] > -1.0)  # λ·‖Δ‖²/p > 0: μ rises from −1
+    free = run([0], 60)
+    x, x_free = rec["cpg.x1"][:, 0], free["cpg.x1"][:, 0]
+    assert np.array_equal(x[:5], x_free[:5]) and x[5] != x_free[5]  # the first control tick acts
+
+
+def test_locked_means_the_last_control_step_moved_less_than_lock_tol():
+    """At each control tick c_k, Δ = x(c_k − 1) − x(c_(k−1)) (the state just after the previous
+    control tick): locked is ‖Δ‖₂ < lock_tol = 1e-3, computed here from the recorded orbit. The run
+    passes through 1e-3 <= ‖Δ‖₂ < 0.0316, where a squared and an unsquared tolerance disagree."""
+    rec = run([4], 2500)
+    c = np.flatnonzero(rec["cpg.control"][:, 0])
+    x = np.stack([rec["cpg.x1"][:, 0], rec["cpg.x2"][:, 0]], axis=1)
+    norm = np.linalg.norm(x[c[1:] - 1] - x[c[:-1]], axis=1)
+    locked = rec["cpg.locked"][:, 0]
+    assert np.array_equal(locked[c[1:]], norm < 1e-3)
+    assert ((norm >= 1e-3) & (norm < 1e-3**0.5)).sum() > 10 and (norm < 1e-3).sum() > 10
+    # between control ticks locked holds the last verdict
+    last = np.maximum.accumulate(np.where(rec["cpg.control"][:, 0], np.arange(len(locked)), 0))
+    assert np.array_equal(locked[c[0] :], locked[last[c[0] :]])
 
 
 # ----- experiments on a reduced grid ----------------------------------------------------------

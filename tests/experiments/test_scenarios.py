@@ -101,7 +101,6 @@ def test_episodes_split_a_behaviour_sequence_and_drop_short_ones():
     assert episodes(labels, 0.5, min_s=2.0) == [("a", 0.0, 5.0), ("a", 6.0, 8.5)]
 
 
-@pytest.mark.slow
 def _recording(periods, sensed=(), steering=False) -> Recording:
     """One tick per period in ``periods``, the stimuli ``sensed`` on throughout, the orienting unit
     steering or not."""

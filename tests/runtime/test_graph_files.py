@@ -99,3 +99,21 @@ def test_the_learning_controller_is_the_fixed_one_with_another_gait_module():
     differ = {n for n in fixed.nodes if fixed.to_dict()["blocks"][n] != learning.to_dict()["blocks"][n]}
     assert differ == {"gait"}
     assert learning.nodes["gait"].graph.label != fixed.nodes["gait"].graph.label
+
+
+def test_save_keeps_every_float_to_the_last_bit(tmp_path):
+    """Values that no short decimal represents survive save and load exactly: a parameter, a list
+    element, dt, an input default (one ulp off a round number, a third, tiny and huge values)."""
+    awkward = [0.1 + 0.2, 1 / 3, np.nextafter(1.0, 2.0), 1e-300, 5e-324, 1.7976931348623157e308, -2 / 7]
+    g = Graph(name="bits", dt=1 / 27)
+    g.add_input("u", default=float(np.nextafter(0.5, 0.0)))
+    g.add(
+        "s", "Sum", {"n": len(awkward), "weights": awkward}, inputs={f"in{k}": "inputs.u" for k in range(7)}
+    )
+    g.add("k", "Gain", {"k": float(np.float64(2 / 3))}, inputs={"u": "s.y"})
+    g.save(tmp_path / "bits.yaml")
+    again = Graph.load(tmp_path / "bits.yaml")
+    assert again.nodes["s"].params["weights"] == awkward
+    assert again.nodes["k"].params["k"] == 2 / 3
+    assert again.dt == 1 / 27 and again.inputs["u"].default == float(np.nextafter(0.5, 0.0))
+    assert again.to_dict() == g.to_dict()
