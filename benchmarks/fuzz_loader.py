@@ -78,15 +78,18 @@ def hunt(examples: int) -> None:
             str,
         ),
     }
-    for prop, (strategy, make) in hunts.items():
-        t0 = time.perf_counter()
 
+    def prop_runner(prop, strategy, make):
         @opts
         @given(strategy)
-        def run(x, prop=prop, make=make):
+        def run(x):
             _record(prop, make(x))
 
-        run()
+        return run
+
+    for prop, (strategy, make) in hunts.items():
+        t0 = time.perf_counter()
+        prop_runner(prop, strategy, make)()
         print(f"{prop}: {examples} examples in {time.perf_counter() - t0:.0f} s", flush=True)
 
     names = sorted(props.TEXTS)
