@@ -2,12 +2,14 @@
 
 from .block import Block, In, NoParams, Out, PerInstanceFloat, Port, State
 from .errors import CpgflowError, GraphError, ParameterError, RunError
+from .files import OutputError
 from .graph import Graph
+from .nonfinite import NonFiniteError, NonFiniteWarning
 from .paths import check_paths
-from .recording import Recording
+from .recording import Recording, RecordingWriter
 from .registry import register, registered, resolve
 from .sets import apply_sets, parse_set
-from .simulator import Simulator
+from .simulator import MemoryLimitError, Simulator
 
 __all__ = [
     "Block",
@@ -20,6 +22,7 @@ __all__ = [
     "Graph",
     "Simulator",
     "Recording",
+    "RecordingWriter",
     "register",
     "registered",
     "resolve",
@@ -27,6 +30,10 @@ __all__ = [
     "GraphError",
     "ParameterError",
     "RunError",
+    "NonFiniteError",
+    "NonFiniteWarning",
+    "OutputError",
+    "MemoryLimitError",
     "parse_set",
     "apply_sets",
     "check_paths",

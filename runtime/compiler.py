@@ -16,6 +16,11 @@ Tick semantics (the published two-phase update, spec §0):
 A block with ``rate: k`` computes and updates on ticks ``t % k == 0`` and holds its outputs in
 between.
 
+Besides the two loops a run calls (with and without probes), a plan generates on demand a
+*checking* variant of each: the same tick, followed by a finiteness test of every float output
+and state, stopping after the first tick that produced a non-finite value (the simulator replays
+a chunk with it to name that value; see :mod:`cpgflow.runtime.nonfinite`).
+
 The generated code is meant to be read (``Simulator.source()``, ``cpgflow validate --plan``):
 each variable is named after its block path and port (``pre_fc1_y``), each line carries a
 comment naming the block and its type, and the lines follow the data flow.
@@ -25,6 +30,7 @@ from __future__ import annotations
 
 import copy
 import keyword
+import math
 import re
 import warnings
 import zlib
@@ -66,10 +72,26 @@ class Plan:
     resource_keys: list[str]  # blocks with a resource, per slot of W
     functions: dict[bool, Callable] = field(default_factory=dict)  # record? -> loop
     source: str = ""  # the generated code of the recording loop
+    float_states: list[int] = field(default_factory=list)  # slots of S that hold floats
+    float_held: list[int] = field(default_factory=list)  # slots of H that hold floats
+    constants: list[tuple[str, str, Any]] = field(default_factory=list)  # folded (block, port, value)
+    checked_outputs: list[tuple[str, str]] = field(default_factory=list)  # per output test of a check loop
+    _generate: Callable[[bool, bool], Callable] | None = None
+    _checking: dict[bool, Callable] = field(default_factory=dict)
 
     @property
     def probe_keys(self) -> list[str]:
         return list(self.probe_sources)
+
+    def checking(self, record: bool) -> Callable:
+        """The checking variant of the loop (compiled on first use): returns ``None``, or
+        ``(k, kind, slot, value)`` for the first tick ``k`` that produced a non-finite float
+        output (``kind`` "output", ``slot`` indexing ``checked_outputs``) or state ("state", a
+        slot of ``state_keys``), after finishing that tick."""
+        if record not in self._checking:
+            assert self._generate is not None
+            self._checking[record] = self._generate(record, True)
+        return self._checking[record]
 
 
 class _Names:
@@ -265,6 +287,7 @@ def _codegen(plan: Plan, order: list[str]) -> None:
     # phases 1 and 2: computed outputs in dependency order
     outputs: list[str] = []
     constants: list[str] = []
+    out_checks: list[tuple[str, bool]] = []  # (variable, a plain float?) per checked float output
     for name in order:
         fb, b = flat.blocks[name], plan.blocks[name]
         targets = [var[(name, p.name)].expr for p in b.computed_outputs()]
@@ -272,11 +295,17 @@ def _codegen(plan: Plan, order: list[str]) -> None:
             # a pure source (a constant): evaluated once, here
             values = b.output()
             values = (values,) if len(targets) == 1 else tuple(values)
-            for tgt, val in zip(targets, values):
+            for tgt, val, port in zip(targets, values, b.computed_outputs()):
                 env[tgt] = val
+                if port.dtype == "float64":
+                    plan.constants.append((name, port.name, val))
                 shown = repr(val) if np.ndim(val) == 0 else f"array of shape {np.shape(val)}"
                 constants.append(f"    # {tgt} = {shown}: {what[name]}, a constant, evaluated once")
             continue
+        for p in b.computed_outputs():
+            if p.dtype == "float64":
+                out_checks.append((var[(name, p.name)].expr, p.shape == () and plan.mode == "single"))
+                plan.checked_outputs.append((name, p.name))
         fn_name = ident(name, "output")
         env[fn_name] = b.output
         outputs += guarded(
@@ -339,6 +368,32 @@ def _codegen(plan: Plan, order: list[str]) -> None:
     updates += assigns
 
     states = [svar[k] for k in plan.state_keys]
+    # the finiteness tests: a plain float by math.isfinite, anything else by numpy
+    env["_isfinite"], env["_allfinite"] = math.isfinite, _all_finite
+    state_vars = {(b, st.name): st for b in names for st in plan.blocks[b].state_vars()}
+    plan.float_states = [i for i, k in enumerate(plan.state_keys) if state_vars[k].dtype == "float64"]
+    plan.float_held = [
+        i for i, (b, p) in enumerate(plan.held_keys) if flat.blocks[b].out_ports[p].dtype == "float64"
+    ]
+
+    def test(expr: str, plain: bool) -> str:
+        return f"_isfinite({expr})" if plain else f"_allfinite({expr})"
+
+    def state_test(i: int) -> str:
+        st = state_vars[plan.state_keys[i]]
+        return test(states[i], plan.mode == "single" and st.shape == ())
+
+    # the states of a block with a resource (a robot's sensor channels) are tested every tick
+    watched = [i for i in plan.float_states if plan.state_keys[i][0] in rvar]
+    watch = (
+        [
+            "# the states of the blocks with a resource, tested every tick (the sensor channels)",
+            f"if not ({' and '.join(state_test(i) for i in watched)}):",
+            "    _nonfinite = True",
+        ]
+        if watched
+        else []
+    )
     # the state slots of each block, in order: (block, first, end)
     state_runs: list[tuple[str, int, int]] = []
     for i, (block, _) in enumerate(plan.state_keys):
@@ -349,11 +404,11 @@ def _codegen(plan: Plan, order: list[str]) -> None:
     held = [var[k].expr for k in plan.held_keys]
     needs_t = any(fb.rate > 1 for fb in flat.blocks.values())
 
-    def loop_source(record: bool) -> str:
+    def loop_source(record: bool, check: bool = False) -> str:
         src = [
             "def _plan(t0, k0, n, S, H, U, R, W):",
             f"    # {flat.graph.label}: {len(flat.blocks)} blocks, {plan.batch} instance(s), "
-            f"{plan.mode} mode",
+            f"{plan.mode} mode" + (", checking every float output and state" if check else ""),
             *constants,
         ]
         for block, i, j in state_runs:
@@ -366,6 +421,10 @@ def _codegen(plan: Plan, order: list[str]) -> None:
             src.append(f"    {rvar[name]} = W[{i}]  # resource of {what[name]}")
         if record:
             src += [f"    {line}" for _, line in rec_setup]
+        if check:
+            src.append("    _hit = None")
+        elif watch:
+            src.append("    _nonfinite = False")
         src.append("    for k in range(k0, k0 + n):")
         if needs_t:
             src.append("        t = t0 + k")
@@ -376,20 +435,51 @@ def _codegen(plan: Plan, order: list[str]) -> None:
             + (["# probes: the values of tick t"] + rec_lines if record and rec_lines else [])
             + (["# state updates from the inputs of tick t"] + updates if updates else [])
         )
+        if check:
+            tests = [
+                f"if _hit is None and not {test(e, plain)}:  # {plan.checked_outputs[j][0]}."
+                f"{plan.checked_outputs[j][1]}\n    _hit = (k, 'output', {j}, {e})"
+                for j, (e, plain) in enumerate(out_checks)
+            ]
+            tests = [ln for t in tests for ln in t.split("\n")]
+            state_tests = [
+                ln
+                for i in plan.float_states
+                for ln in (
+                    f"if _hit is None and not {state_test(i)}:  # state {'.'.join(plan.state_keys[i])}",
+                    f"    _hit = (k, 'state', {i}, {states[i]})",
+                )
+            ]
+            n_out = len(outputs) + 1 if outputs else 0
+            body = body[:n_out] + tests + body[n_out:] + state_tests + ["if _hit is not None:", "    break"]
+        elif watch:
+            body += watch
         src += ["        " + ln for ln in body] or ["        pass"]
         for _, i, j in state_runs:
             src.append(f"    S[{i}:{j}] = [{', '.join(states[i:j])}]")
         if held:
             src.append(f"    H[:] = [{', '.join(held)}]")
+        if check:
+            src.append("    return _hit")
+        elif watch:
+            src.append("    return _nonfinite")
         return "\n".join(src) + "\n"
 
-    for record in (True, False):
-        source = loop_source(record)
+    def generate(record: bool, check: bool = False) -> Callable:
+        source = loop_source(record, check)
         scope = dict(env)
         exec(compile(source, f"<cpgflow plan: {flat.graph.label}>", "exec"), scope)
-        plan.functions[record] = scope["_plan"]
-        if record:
+        if record and not check:
             plan.source = source
+        return scope["_plan"]
+
+    for record in (True, False):
+        plan.functions[record] = generate(record)
+    plan._generate = generate
+
+
+def _all_finite(v: Any) -> bool:
+    return bool(np.isfinite(v).all())
 
 
 def _const_value(value: Any, port: Port, mode: str, batch: int) -> Any:

@@ -11,19 +11,109 @@ compiles its own copy (``sim.graph``), and ``set_param`` / ``replace`` edit that
 from __future__ import annotations
 
 import copy
+import math
+import os
+import time
+import warnings
+from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from .block import Block
 from .compiler import Plan, _internal, compile_plan, seed_for
-from .errors import RunError
-from .flatten import flatten
+from .errors import Location, RunError
+from .files import OutputError
+from .flatten import FlatGraph, flatten
+from .nonfinite import POLICIES, Hit, NonFiniteError, NonFiniteWarning, first_bad, first_bad_tick, is_finite
 from .progress import Progress
-from .recording import Recording
+from .recording import Recording, RecordingWriter
 
 if TYPE_CHECKING:
     from .graph import Graph
+
+
+#: the first chunk of a run, in ticks; later ones are sized to take CHUNK_SECONDS of wall time
+FIRST_CHUNK = 16
+CHUNK_SECONDS = 0.5
+
+
+def _physical_memory() -> int:
+    try:
+        return os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
+    except (ValueError, OSError, AttributeError):
+        return 8 << 30
+
+
+#: bytes a simulator may allocate for its states (batch) or a run for its recording (ticks);
+#: more is refused at once with the estimate. Half the machine's memory; set it to change that.
+MEMORY_LIMIT = _physical_memory() // 2
+
+
+class MemoryLimitError(RunError):
+    """A batch or a recording that would take more memory than ``MEMORY_LIMIT``; ``what`` is
+    "batch" or "ticks", ``estimate`` and ``limit`` are bytes."""
+
+    def __init__(self, message: str, what: str, estimate: int, limit: int):
+        super().__init__(message)
+        self.what, self.estimate, self.limit = what, estimate, limit
+
+
+def _size(n: float) -> str:
+    for unit in ("bytes", "KB", "MB", "GB", "TB", "PB"):
+        if n < 1000 or unit == "PB":
+            return f"{n:,.0f} {unit}" if unit == "bytes" else f"{n:.1f} {unit}"
+        n /= 1000
+    raise AssertionError
+
+
+def _tick_count(value: Any, what: str = "ticks") -> int:
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        raise RunError(f"{what} must be an int, got {value!r} ({type(value).__name__})")
+    if value < 0:
+        raise RunError(f"{what} must be >= 0, got {value}")
+    return int(value)
+
+
+def _check_batch_memory(flat: FlatGraph, batch: int) -> None:
+    """Refuse a batch whose states and outputs would not fit: each state is held by the loop,
+    by the initial context and by a chunk's checkpoint; each output by the loop and a temporary."""
+    per = 0
+    for fb in flat.blocks.values():
+        for st in fb.block.state_vars():
+            per += 3 * math.prod(st.shape) * np.dtype(st.dtype).itemsize
+        for port in fb.out_ports.values():
+            per += 2 * math.prod(port.shape) * np.dtype(port.dtype).itemsize
+    need, limit = per * batch, MEMORY_LIMIT
+    if need > limit:
+        raise MemoryLimitError(
+            f"batch {batch:,}: the states and outputs of {len(flat.blocks)} blocks would take about "
+            f"{_size(need)} ({_size(per)} per instance), more than the memory limit of "
+            f"{_size(limit)} (cpgflow.runtime.simulator.MEMORY_LIMIT)",
+            what="batch",
+            estimate=need,
+            limit=limit,
+        )
+
+
+def _copied(v: Any) -> Any:
+    if isinstance(v, np.ndarray):
+        return v.copy()
+    if isinstance(v, (float, int, bool, np.generic)):
+        return v
+    return copy.deepcopy(v)
+
+
+def _chunk_records(R: list[Any], a: int, n: int) -> list[Any]:
+    """What the loop writes the ticks [a, a + n) into: a list (appended to) or an array's rows."""
+    return [r if isinstance(r, list) else r[a : a + n] for r in R]
+
+
+def _truncate(R: list[Any], n: int) -> None:
+    """Forget what a list-probe recorded after the first ``n`` ticks (arrays are overwritten)."""
+    for r in R:
+        if isinstance(r, list):
+            del r[n:]
 
 
 def _generator(b: Block) -> np.random.Generator:
@@ -48,8 +138,9 @@ class Simulator:
         mode: str | None = None,
         probes: list[str] | None = None,
     ):
-        if batch < 1:
-            raise RunError(f"batch must be >= 1, got {batch}")
+        if isinstance(batch, bool) or not isinstance(batch, (int, np.integer)) or batch < 1:
+            raise RunError(f"batch must be an int >= 1, got {batch!r}")
+        batch = int(batch)
         mode = mode or ("single" if batch == 1 else "batched")
         if mode not in ("single", "batched"):
             raise RunError(f"mode must be 'single' or 'batched', got {mode!r}")
@@ -59,6 +150,7 @@ class Simulator:
         self.extra_probes = list(probes or [])
         self.t = 0
         self.partial: Recording | None = None
+        self.stopped = False  # the last run ended early because its stop() said so
         self._resources: dict[str, Any] = {}
         self._initial_resource: dict[str, tuple[Any, dict[str, np.ndarray]]] = {}
         self._graph = graph.copy()
@@ -68,13 +160,20 @@ class Simulator:
 
     # ----- building ---------------------------------------------------------------------------
     def _compile(self, graph: Graph) -> Plan:
-        return compile_plan(flatten(graph), self.mode, self.batch, self.seed, self.extra_probes)
+        flat = flatten(graph)
+        _check_batch_memory(flat, self.batch)
+        return compile_plan(flat, self.mode, self.batch, self.seed, self.extra_probes)
 
     def _install(self, plan: Plan) -> None:
         self._plan = plan
         self.flat = plan.flat
         self.blocks: dict[str, Block] = plan.blocks
         self.probe_sources = plan.probe_sources
+        self._float_probes = [
+            i
+            for i, key in enumerate(plan.probe_keys)
+            if self.flat.port_of(self.probe_sources[key]).dtype == "float64"
+        ]
 
     def _open(self, names: list[str]) -> None:
         """Open the resources of these blocks and remember their tick-0 state (for ``reset``)."""
@@ -277,55 +376,279 @@ class Simulator:
         progress: bool | str = False,
         chunk: int | None = None,
         record: bool = True,
+        sink: RecordingWriter | None = None,
+        stop: Callable[[], Any] | None = None,
+        nonfinite: str = "raise",
     ) -> Recording:
         """Advance ``ticks`` ticks; return the recording of the probed ports.
 
         ``inputs`` maps each graph input to an array of shape ``(ticks, batch, *shape)`` or
         ``(ticks, *shape)`` (the same for every instance), or to a constant.
-        ``record=False`` runs without the probes (a transient nobody looks at) and returns an
-        empty recording. If the run stops with an exception, the part recorded so far is kept in
-        ``self.partial``.
+        ``record=False`` runs without the probes (a transient nobody looks at), keeps nothing
+        per tick and returns an empty recording.
+
+        The run goes in chunks of about half a second of wall time (``chunk`` fixes their
+        length in ticks). Between chunks: ``sink`` (a :class:`RecordingWriter`) receives the
+        chunk's recording and keeps a readable prefix on disk; ``stop()`` is polled, and when it
+        returns true the run ends there and returns what it ran, with ``self.stopped`` set.
+
+        ``nonfinite``: a NaN or ±inf in a float state or output of any block, or in a graph
+        input, is a :class:`NonFiniteError` naming the block, port (or state), instance and tick
+        of its first occurrence (``"raise"``); ``"warn"`` issues a :class:`NonFiniteWarning`
+        for the first one and runs on; ``"ignore"`` does not check (see
+        :mod:`cpgflow.runtime.nonfinite` for what is checked and how cheaply).
+
+        If the run stops with an exception (KeyboardInterrupt included), the simulator is left
+        at the end of the last whole chunk (or, for a NonFiniteError, after the tick that made
+        the value), ``self.partial`` holds what was recorded up to there, and ``sink`` has
+        written it to disk.
         """
-        ticks = int(ticks)
-        if ticks < 0:
-            raise RunError(f"ticks must be >= 0, got {ticks}")
-        U = self._prepare_inputs(inputs or {}, ticks)
+        ticks = _tick_count(ticks)
+        if nonfinite not in POLICIES:
+            raise RunError(f"nonfinite must be one of {', '.join(POLICIES)}, got {nonfinite!r}")
+        if chunk is not None:
+            chunk = _tick_count(chunk, "chunk")
+            if chunk < 1:
+                raise RunError(f"chunk must be >= 1 tick, got {chunk}")
+        self.partial, self.stopped = None, False
+        if record:
+            self._check_record_memory(ticks)
+        guard = nonfinite != "ignore"
+        t0 = self.t
+        series, input_hit = self._prepare_inputs(inputs or {}, ticks, check=guard)
+        if guard:
+            hit = self._context_hit()
+            if hit is not None:
+                self._report(hit, nonfinite)  # raises, or warns once
+                guard = False
         R = self._alloc_records(ticks) if record else []
         W = [self._resources[n] for n in self._plan.resource_keys]
         loop = self._plan.functions[bool(record)]
-        t0 = self.t
-        step = chunk or (max(1, ticks // 200) if progress else ticks)
         bar = Progress(
             ticks,
             label=progress if isinstance(progress, str) else self._graph.label,
             enabled=bool(progress),
             seconds_per_step=self.dt,
         )
-        done = 0
-        self.partial = None
+        done, sent = 0, 0
+        n = chunk or FIRST_CHUNK
+        ck: Any = None
         try:
             while done < ticks:
-                n = min(step, ticks - done)
-                loop(t0, done, n, self._S, self._H, U, R, W)
-                done += n
+                if guard and input_hit is not None and done == input_hit.tick - t0:
+                    self._report(input_hit, nonfinite)
+                    guard = False
+                end = ticks
+                if guard and input_hit is not None:
+                    end = min(end, input_hit.tick - t0)
+                m = min(n, end - done)
+                ck = self._snapshot()
+                started = time.perf_counter()
+                U = self._chunk_inputs(series, done, m)
+                flagged = loop(self.t, 0, m, self._S, self._H, U, _chunk_records(R, done, m), W)
+                if guard and (flagged or not self._context_finite() or not self._probes_finite(R, done, m)):
+                    hit, ran = self._pinpoint(ck, record, series, R, done, m)
+                    done += ran
+                    self.t = t0 + done
+                    ck = None
+                    sent = self._send(sink, R, t0, sent, done)
+                    self._report(hit, nonfinite)
+                    guard = False
+                    continue
+                ck = None
+                done += m
                 self.t = t0 + done
+                sent = self._send(sink, R, t0, sent, done)
                 bar.update(done)
+                if stop is not None and done < ticks and stop():
+                    self.stopped = True
+                    break
+                if chunk is None:
+                    rate = m / max(time.perf_counter() - started, 1e-9)
+                    n = max(1, min(int(rate * CHUNK_SECONDS), 64 * m))
         except BaseException:
+            if ck is not None:  # stopped inside a chunk: back to its start, a consistent context
+                try:
+                    self._restore_snapshot(ck)
+                except Exception:  # a resource that failed cannot be restored either
+                    pass
+                _truncate(R, done)
             self.t = t0 + done
-            self.partial = self._recording(R, t0, done)
+            self.partial = self._recording(R, t0, 0, done)
             bar.close()
+            if sink is not None:
+                try:
+                    self._send(sink, R, t0, sent, done)
+                    sink.flush()
+                except OutputError:
+                    pass  # the error being raised says more; the writer's prefix is kept
             raise
         bar.close()
-        return self._recording(R, t0, ticks)
+        if self.stopped:
+            _truncate(R, done)
+        return self._recording(R, t0, 0, done)
 
-    def _prepare_inputs(self, inputs: dict[str, Any], ticks: int) -> list[Any]:
+    # ----- the non-finite guard -------------------------------------------------------------------
+    def _context_finite(self) -> bool:
+        S, H = self._S, self._H
+        return all(is_finite(S[i]) for i in self._plan.float_states) and all(
+            is_finite(H[i]) for i in self._plan.float_held
+        )
+
+    def _context_hit(self) -> Hit | None:
+        batched = self.mode == "batched"
+        for i in self._plan.float_states:
+            if not is_finite(self._S[i]):
+                return self._state_hit(i, self.t, *first_bad(self._S[i], batched, self.batch))
+        for i in self._plan.float_held:
+            if not is_finite(self._H[i]):
+                b, p = self._plan.held_keys[i]
+                return Hit("output", b, p, None, self.t, *first_bad(self._H[i], batched, self.batch))
+        for b, p, v in self._plan.constants:
+            if not is_finite(v):
+                return Hit("output", b, p, None, self.t, *first_bad(v, batched, self.batch))
+        return None
+
+    def _state_hit(self, slot: int, tick: int, inst: int, value: float, idx: tuple) -> Hit:
+        b, st = self._plan.state_keys[slot]
+        port = next((p.name for p in self.flat.blocks[b].out_ports.values() if p.state == st), None)
+        return Hit("state", b, port, st, tick, inst, value, idx)
+
+    def _probes_finite(self, R: list[Any], a: int, n: int) -> bool:
+        for i in self._float_probes if R else ():
+            r = R[i]
+            if isinstance(r, list):
+                try:
+                    if math.isfinite(sum(r[a : a + n], 0.0)):
+                        continue
+                except OverflowError:
+                    pass
+                if first_bad_tick(np.asarray(r[a : a + n], dtype=float)) is not None:
+                    return False
+            elif not np.isfinite(r[a : a + n]).all():
+                return False
+        return True
+
+    def _pinpoint(self, ck: Any, record: bool, series: list, R: list[Any], a: int, n: int) -> tuple[Hit, int]:
+        """Replay the chunk [a, a + n) from its checkpoint with the checking loop: the first
+        non-finite value, and the ticks run (up to and including the one that made it)."""
+        self._restore_snapshot(ck)
+        _truncate(R, a)
+        W = [self._resources[name] for name in self._plan.resource_keys]
+        check = self._plan.checking(bool(record))
+        found = check(
+            self.t, 0, n, self._S, self._H, self._chunk_inputs(series, a, n), _chunk_records(R, a, n), W
+        )
+        batched = self.mode == "batched"
+        if found is None:  # only a probe saw it (the checking loop tests what the blocks make)
+            for i in self._float_probes if R else ():
+                rows = np.asarray(R[i][a : a + n], dtype=float)
+                k = first_bad_tick(rows)
+                if k is not None:
+                    src = self.probe_sources[self._plan.probe_keys[i]]
+                    inst, v, idx = first_bad(rows[k], batched, self.batch)
+                    return Hit(
+                        "output", src.name or None, src.port or src.name, None, self.t + k, inst, v, idx
+                    ), n
+            raise RunError(
+                f"a non-finite value appeared in ticks {self.t}..{self.t + n - 1}, "
+                f"and the replay did not find it"
+            )
+        k, kind, slot, value = found
+        where = first_bad(value, batched, self.batch)
+        if kind == "output":
+            b, p = self._plan.checked_outputs[slot]
+            return Hit("output", b, p, None, self.t + k, *where), k + 1
+        return self._state_hit(slot, self.t + k, *where), k + 1
+
+    def _report(self, hit: Hit, policy: str) -> None:
+        err = NonFiniteError(self._describe(hit), self._where(hit), hit)
+        if policy == "raise":
+            raise err
+        warnings.warn(NonFiniteWarning(str(err)), stacklevel=3)
+
+    def _describe(self, hit: Hit) -> str:
+        if hit.kind == "input":
+            readers = [
+                f"{fb.name}.{p}"
+                for fb in self.flat.blocks.values()
+                for p, src in fb.inputs.items()
+                if src.kind == "input" and src.name == hit.port
+            ]
+            what = f"graph input '{hit.port}'" + (f" (read by {', '.join(readers)})" if readers else "")
+        else:
+            assert hit.block is not None
+            typ = self.flat.blocks[hit.block].block.type_name
+            if hit.kind == "output":
+                what = f"block '{hit.block}' ({typ}) output '{hit.port}'"
+            elif hit.port is not None:
+                what = f"block '{hit.block}' ({typ}) output '{hit.port}' (its state '{hit.state}')"
+            else:
+                what = f"block '{hit.block}' ({typ}) state '{hit.state}'"
+        if hit.index:
+            what += f"[{', '.join(map(str, hit.index))}]"
+        when = f"tick {hit.tick}" + (f" ({hit.tick * self.dt:.3f} s)" if self.dt else "")
+        return (
+            f"non-finite value: {what} is {hit.value} at {when}, instance {hit.instance}: the first "
+            f"in this run (nonfinite='warn' reports it and runs on, 'ignore' does not check)"
+        )
+
+    def _where(self, hit: Hit) -> Location | None:
+        fb = self.flat.blocks.get(hit.block or "")
+        if fb is None or fb.node is None:
+            return None
+        return fb.node.where()
+
+    # ----- chunks -------------------------------------------------------------------------------
+    def _snapshot(self) -> tuple:
+        """The context at a chunk's start (like ``checkpoint()``, lighter: a Python number is
+        kept as it is, an array copied)."""
+        return (
+            self.t,
+            [_copied(v) for v in self._S],
+            [_copied(v) for v in self._H],
+            [_generator(b).bit_generator.state for b in self.blocks.values()],
+            {n: r.snapshot() for n, r in self._resources.items()},
+        )
+
+    def _restore_snapshot(self, snap: tuple) -> None:
+        t, S, H, rng, res = snap
+        for name, r in res.items():
+            self._resources[name].restore(r)
+        for b, st in zip(self.blocks.values(), rng):
+            _generator(b).bit_generator.state = st
+        self.t, self._S, self._H = t, [_copied(v) for v in S], [_copied(v) for v in H]
+
+    def _send(self, sink: RecordingWriter | None, R: list[Any], t0: int, sent: int, done: int) -> int:
+        """Give the sink the ticks [sent, done) of this run; the ticks sent so far."""
+        if sink is not None and done > sent:
+            sink.write(self._recording(R, t0, sent, done))
+        elif sink is not None and done == 0:
+            sink.write(self._recording(R, t0, 0, 0))  # the keys, for a run of 0 ticks
+        return done
+
+    def _chunk_inputs(self, series: list[np.ndarray], a: int, n: int) -> list[Any]:
+        """The rows [a, a + n) of each graph input, as the loop reads them."""
+        if self.mode == "batched":
+            return [arr[a : a + n] for arr in series]
+        return [
+            arr[a : a + n, 0].tolist() if arr.ndim == 2 else np.ascontiguousarray(arr[a : a + n, 0])
+            for arr in series
+        ]
+
+    def _prepare_inputs(
+        self, inputs: dict[str, Any], ticks: int, check: bool = False
+    ) -> tuple[list[np.ndarray], Hit | None]:
+        """Each graph input as a (ticks, batch, *shape) array (a view where it can be), and
+        the first non-finite value among them (when ``check``)."""
         flat = self.flat
         unknown = set(inputs) - set(flat.inputs)
         if unknown:
             raise RunError(
                 f"unknown graph inputs {sorted(unknown)}; the graph has {sorted(flat.inputs) or 'no inputs'}"
             )
-        U = []
+        series: list[np.ndarray] = []
+        first: Hit | None = None
         for name in self._plan.inputs_used:
             port = flat.inputs[name]
             if name not in inputs:
@@ -341,22 +664,24 @@ class Simulator:
             full = (ticks, self.batch, *port.shape)
             if arr.ndim >= 1 and arr.shape[0] > ticks and arr.shape[1:] in (full[1:], full[2:]):
                 arr = arr[:ticks]  # a longer recording: its first `ticks` samples
+            per_tick = arr.shape in (full, (ticks, *port.shape))
             if arr.shape == full:
-                pass
+                wide = arr
             elif arr.shape == (ticks, *port.shape):
-                arr = np.broadcast_to(arr[:, None], full)
+                wide = np.broadcast_to(arr[:, None], full)
             elif arr.shape == port.shape or arr.ndim == 0:
-                arr = np.broadcast_to(arr, full)
+                wide = np.broadcast_to(arr, full)
             else:
                 raise RunError(
                     f"graph input '{name}': expected shape {full} or {(ticks, *port.shape)}, got {arr.shape}"
                 )
-            if self.mode == "single":
-                arr = arr[:, 0]
-                U.append(arr.tolist() if port.shape == () else np.ascontiguousarray(arr))
-            else:
-                U.append(arr)  # broadcast views stay views: a per-instance constant costs no memory
-        return U
+            if check and port.dtype == "float64" and ticks:
+                # the array as given, before broadcasting: a constant is checked once
+                k = first_bad_tick(arr) if per_tick else (None if is_finite(arr) else 0)
+                if k is not None and (first is None or self.t + k < first.tick):
+                    first = Hit("input", None, name, None, self.t + k, *first_bad(wide[k], True, self.batch))
+            series.append(wide)  # broadcast views stay views: a per-instance constant costs no memory
+        return series, first
 
     def _alloc_records(self, ticks: int) -> list[Any]:
         R: list[Any] = []
@@ -370,16 +695,45 @@ class Simulator:
                 R.append(np.empty((ticks, self.batch, *port.shape), port.dtype))
         return R
 
-    def _recording(self, R: list[Any], t0: int, n: int) -> Recording:
+    def _record_bytes(self, ticks: int) -> int:
+        """What recording ``ticks`` ticks of every probe takes (a list of Python floats for a
+        scalar probe of the single mode, then its array)."""
+        total = 0
+        for key in self._plan.probe_keys:
+            port = self.flat.port_of(self.probe_sources[key])
+            size = math.prod(port.shape) * np.dtype(port.dtype).itemsize
+            if self.mode == "single" and port.shape == ():
+                total += 40
+            else:
+                total += size * (self.batch if self.mode == "batched" else 1)
+        return total * ticks
+
+    def _check_record_memory(self, ticks: int) -> None:
+        need, limit = self._record_bytes(ticks), MEMORY_LIMIT
+        if need > limit:
+            n = len(self._plan.probe_keys)
+            raise MemoryLimitError(
+                f"ticks {ticks:,}: recording {n} probe{'s' if n != 1 else ''} of {self.batch:,} "
+                f"instance{'s' if self.batch != 1 else ''} would take about {_size(need)}, more "
+                f"than the memory limit of {_size(limit)} (cpgflow.runtime.simulator.MEMORY_LIMIT); "
+                f"run fewer ticks, record fewer ports, or run without recording",
+                what="ticks",
+                estimate=need,
+                limit=limit,
+            )
+
+    def _recording(self, R: list[Any], t0: int, a: int, b: int) -> Recording:
+        """The recording of the ticks [a, b) of a run that started at tick ``t0``."""
         keys = self._plan.probe_keys
+        t = np.arange(t0 + a, t0 + b)
         if not R and keys:
-            return Recording(np.arange(t0, t0 + n), {}, self.dt)
+            return Recording(t, {}, self.dt)
         data = {}
         for key, r in zip(keys, R):
             port = self.flat.port_of(self.probe_sources[key])
-            arr = np.asarray(r[:n], dtype=port.dtype)
-            data[key] = arr.reshape(n, 1, *port.shape) if self.mode == "single" else arr
-        return Recording(np.arange(t0, t0 + n), data, self.dt)
+            arr = np.asarray(r[a:b], dtype=port.dtype)
+            data[key] = arr.reshape(b - a, 1, *port.shape) if self.mode == "single" else arr
+        return Recording(t, data, self.dt)
 
     # ----- lifetime ---------------------------------------------------------------------------
     def close(self) -> None:
