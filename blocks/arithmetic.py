@@ -7,12 +7,11 @@ from typing import Literal
 from pydantic import BaseModel, Field, model_validator
 
 from cpgflow.runtime import Block, In, Out, register
+from cpgflow.runtime.block import PortCount, Shape
 
 
 class _Shaped(BaseModel):
-    shape: list[int] = Field(
-        default_factory=list, description="per-instance shape of the signal; [] = scalar"
-    )
+    shape: Shape = Field(default_factory=list, description="per-instance shape of the signal; [] = scalar")
 
 
 @register
@@ -59,7 +58,7 @@ class Sum(Block):
     """y = Σ w_i·in_i over n inputs in0 … in{n-1} (weights default to 1)."""
 
     class Params(_Shaped):
-        n: int = Field(2, ge=1, description="number of inputs")
+        n: PortCount = Field(2, description="number of inputs")
         weights: list[float] | None = Field(None, description="one weight per input; default all 1")
 
         @model_validator(mode="after")
@@ -98,7 +97,7 @@ class Product(Block):
     """y = Π in_i over n inputs."""
 
     class Params(_Shaped):
-        n: int = Field(2, ge=1, description="number of inputs")
+        n: PortCount = Field(2, description="number of inputs")
 
     def input_ports(self):
         return tuple(In(f"in{i}", shape=tuple(self.shape), doc=f"factor {i}") for i in range(self.n))

@@ -5,6 +5,7 @@ from __future__ import annotations
 from pydantic import BaseModel, Field
 
 from cpgflow.runtime import Block, In, Out, State, register
+from cpgflow.runtime.block import Shape
 
 
 @register
@@ -15,7 +16,7 @@ class UnitDelay(Block):
 
     class Params(BaseModel):
         initial: float = Field(0.0, description="output at tick 0")
-        shape: list[int] = Field(default_factory=list, description="per-instance shape; [] = scalar")
+        shape: Shape = Field(default_factory=list, description="per-instance shape; [] = scalar")
 
     def input_ports(self):
         return (In("u", shape=tuple(self.shape), doc="input"),)

@@ -8,6 +8,7 @@ simulator) and persist in a small YAML file::
 
 from __future__ import annotations
 
+import math
 import re
 from pathlib import Path
 from typing import Any, cast
@@ -16,6 +17,7 @@ import numpy as np
 from pydantic import BaseModel, Field, field_validator, model_validator
 
 from cpgflow.runtime import Block, In, Out, State, register
+from cpgflow.runtime.block import MAX_ELEMENTS, MAX_PORTS, param_error, shown
 from cpgflow.runtime.errors import ParameterError
 from cpgflow.runtime.files import write_atomic
 from cpgflow.runtime.yamlio import dump_yaml, load_yaml
@@ -40,7 +42,10 @@ class CurrentError(Block):
             "on flat terrain, measured on the robot model (no default: measure it)"
         )
         window: int = Field(
-            540, ge=1, description="averaging window in ticks: 20 s [P] = 540 ticks at dt = 0.037 s"
+            540,
+            ge=1,
+            le=MAX_ELEMENTS,
+            description="averaging window in ticks: 20 s [P] = 540 ticks at dt = 0.037 s",
         )
         theta: float = Field(0.01, ge=0.0, description="dead zone Θ: |e| below it counts as no error [P]")
 
@@ -86,7 +91,9 @@ class LearningNeuron(Block):
     kind = "neuron"
 
     class Params(BaseModel):
-        sensors: list[str] = Field(min_length=1, description="names of the sensor inputs (e.g. [IM, GR])")
+        sensors: list[str] = Field(
+            min_length=1, max_length=MAX_PORTS - 1, description="names of the sensor inputs (e.g. [IM, GR])"
+        )
         alpha: float = Field(0.001, ge=0.0, description="learning rate α ≪ 1 (per tick)")
         thresholds: list[float] = Field(
             [0.2, 0.4, 0.6, 0.8],
@@ -108,6 +115,7 @@ class LearningNeuron(Block):
         eligibility: int = Field(
             0,
             ge=0,
+            le=MAX_ELEMENTS,
             description="0: the paper's rule dω_i = α·e·s_i. N > 0: a weight "
             "learns from its sensor's minimum over the last N ticks instead, so that an "
             "averaged error is credited only to a sensor that was on throughout the "
@@ -147,9 +155,10 @@ class LearningNeuron(Block):
             stored = load_weights(self.weights_file)
             unknown = sorted(set(stored) - set(self.sensors))
             if unknown:
-                raise ParameterError(
+                raise param_error(
                     f"LearningNeuron: weight file '{self.weights_file}' has weights for "
-                    f"{unknown}, which are not among sensors {self.sensors}"
+                    f"{unknown}, which are not among sensors {self.sensors}",
+                    "weights_file",
                 )
             w = np.array([stored.get(name, w[i]) for i, name in enumerate(self.sensors)])
         self._w_init = w
@@ -216,9 +225,18 @@ def load_weights(path: str | Path) -> dict[str, float]:
     try:
         text = Path(path).read_text(encoding="utf-8")
     except OSError as exc:
-        raise ParameterError(f"cannot read weight file '{path}': {exc.strerror}") from None
-    data, _ = load_yaml(text, str(path))
+        raise param_error(f"cannot read weight file '{path}': {exc.strerror}", "weights_file") from None
+    except UnicodeDecodeError as exc:
+        raise param_error(
+            f"weight file '{path}' is not a YAML text file (byte {exc.start} is not UTF-8)", "weights_file"
+        ) from None
+    data, pos = load_yaml(text, str(path))
     weights = data.get("weights") if isinstance(data, dict) else None
-    if not isinstance(weights, dict) or not all(isinstance(v, (int, float)) for v in weights.values()):
-        raise ParameterError(f"weight file '{path}' must hold 'weights: {{sensor: number, ...}}'")
+    if not isinstance(weights, dict):
+        raise ParameterError(f"weight file '{path}' must hold 'weights: {{sensor: number, ...}}'", pos.at(()))
+    for name, v in weights.items():
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+            raise ParameterError(
+                f"weight of '{name}' must be a finite number, got {shown(v)}", pos.at(("weights", name))
+            )
     return {str(k): float(v) for k, v in weights.items()}

@@ -12,6 +12,7 @@ import numpy as np
 from pydantic import BaseModel, Field
 
 from cpgflow.runtime import Block, In, Out, State, register
+from cpgflow.runtime.block import MAX_ELEMENTS
 
 LEGS = ("R1", "R2", "R3", "L1", "L2", "L3")
 JOINTS = ("TC", "CTr", "FTi")
@@ -82,8 +83,10 @@ class DelayLine(Block):
     kind = "delay"
 
     class Params(BaseModel):
-        tau: int = Field(18, ge=0, description="delay between neighbouring legs of a side, ticks [G]")
-        tau_L: int = Field(90, ge=0, description="extra delay of the left side, ticks [G]")
+        tau: int = Field(
+            18, ge=0, le=MAX_ELEMENTS, description="delay between neighbouring legs of a side, ticks [G]"
+        )
+        tau_L: int = Field(90, ge=0, le=MAX_ELEMENTS, description="extra delay of the left side, ticks [G]")
         initial: float = Field(
             0.0,
             description="buffer content before the first input (what the "

@@ -2,13 +2,15 @@
 
 from __future__ import annotations
 
+import zipfile
 from pathlib import Path
+from typing import Any, cast
 
 import numpy as np
 from pydantic import BaseModel, Field, model_validator
 
 from cpgflow.runtime import Block, Out, State, register
-from cpgflow.runtime.errors import ParameterError
+from cpgflow.runtime.block import check_size, param_error, shown
 
 
 @register
@@ -40,29 +42,29 @@ class Replay(Block):
 
     def configure(self):
         if self.file is not None:
-            path = Path(self.file)
-            try:
-                with np.load(path) as z:
-                    if self.key not in z.files:
-                        raise ParameterError(
-                            f"Replay: '{path}' has no array '{self.key}' (it has {', '.join(z.files)})"
-                        )
-                    arr = np.asarray(z[self.key], dtype=float)
-            except OSError as exc:
-                raise ParameterError(f"Replay: cannot read '{path}': {exc}") from None
+            arr = _recorded(Path(self.file), cast(str, self.key))
             per_instance = True
         else:
-            arr = np.asarray(self.data, dtype=float)
+            arr = _samples(self.data)
             per_instance = False
         if arr.ndim == 0 or len(arr) == 0:
-            raise ParameterError("Replay: data needs at least one sample along its first axis")
+            raise param_error(
+                "Replay: data needs at least one sample along its first axis",
+                "file" if per_instance else "data",
+            )
         if per_instance:
             if arr.ndim < 2:
-                raise ParameterError("Replay: a recording array needs shape (T, batch, ...)")
+                raise param_error(
+                    f"Replay: array '{self.key}' of '{self.file}' has shape {list(arr.shape)}; "
+                    "a recording array needs shape (T, batch, ...)",
+                    "key",
+                )
             self._shape = arr.shape[2:]
             cols = arr.shape[1]
             if cols not in (1, self.batch):
-                raise ParameterError(f"Replay: recording has {cols} instances for a batch of {self.batch}")
+                raise param_error(
+                    f"Replay: recording has {cols} instances for a batch of {self.batch}", "file"
+                )
             arr = np.broadcast_to(arr, (arr.shape[0], self.batch, *self._shape))
         else:
             self._shape = arr.shape[1:]
@@ -90,3 +92,71 @@ class Replay(Block):
 
     def update(self, k):
         return k + 1
+
+
+def _samples(data: Any) -> np.ndarray:
+    """``data`` as a float array of shape (T, *shape): numbers only (a bool or a string is not a
+    sample), every sample of one shape, finite."""
+    try:
+        arr = np.asarray(data)
+    except ValueError:
+        arr = None
+    if arr is None or arr.dtype == object:
+        shapes = [np.shape(x) if not isinstance(x, (str, dict)) else None for x in data]
+        bad = next((i for i, sh in enumerate(shapes) if sh != shapes[0]), 0)
+        raise param_error(
+            f"Replay parameter 'data': ragged: sample {bad} has shape {shapes[bad]}, sample 0 has "
+            f"{shapes[0]} (every sample needs the same shape)",
+            "data",
+        )
+    if arr.dtype.kind not in "iuf":
+        what = {"b": "bools", "U": "strings", "S": "strings"}.get(arr.dtype.kind, arr.dtype.name)
+        first = next(iter(arr.flat), None)
+        raise param_error(
+            f"Replay parameter 'data': samples must be numbers, got {what} (first: {shown(first)})", "data"
+        )
+    arr = arr.astype(float)
+    _finite(arr, "parameter 'data'", "data")
+    return arr
+
+
+def _recorded(path: Path, key: str) -> np.ndarray:
+    """Array ``key`` of the .npz recording at ``path``, checked before use."""
+    try:
+        z = np.load(path, allow_pickle=False)
+    except OSError as exc:
+        raise param_error(f"Replay: cannot read '{path}': {exc.strerror or exc}", "file") from None
+    except (ValueError, EOFError, zipfile.BadZipFile) as exc:
+        raise param_error(f"Replay: '{path}' is not a .npz recording ({exc})", "file") from None
+    if not isinstance(z, np.lib.npyio.NpzFile):
+        raise param_error(
+            f"Replay: '{path}' is a single .npy array, not a .npz recording of named arrays", "file"
+        )
+    with z:
+        if key not in z.files:
+            raise param_error(
+                f"Replay: '{path}' has no array '{key}' (it has {', '.join(z.files) or 'none'})", "key"
+            )
+        try:
+            arr = z[key]
+        except (ValueError, OSError, EOFError, zipfile.BadZipFile) as exc:
+            raise param_error(f"Replay: array '{key}' of '{path}' cannot be read ({exc})", "file") from None
+    if arr.dtype.kind not in "iuf":
+        raise param_error(f"Replay: array '{key}' of '{path}' holds {arr.dtype} values, not numbers", "key")
+    if arr.ndim >= 2:
+        why = check_size(arr.shape[2:], f"array '{key}' of '{path}': a sample of shape")
+        if why:
+            raise param_error(f"Replay: {why}", "key")
+    arr = arr.astype(float)
+    _finite(arr, f"array '{key}' of '{path}'", "key")
+    return arr
+
+
+def _finite(arr: np.ndarray, what: str, param: str) -> None:
+    bad = np.flatnonzero(~np.isfinite(arr.reshape(len(arr), -1)).all(axis=1)) if arr.size else []
+    if len(bad):
+        i = int(bad[0])
+        value = arr[i] if arr.ndim == 1 else arr[i].flat[np.flatnonzero(~np.isfinite(arr[i]))[0]]
+        raise param_error(
+            f"Replay {what}: sample {i} is {shown(float(value))} (samples must be finite)", param
+        )

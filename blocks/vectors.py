@@ -12,10 +12,11 @@ import numpy as np
 from pydantic import BaseModel, Field, model_validator
 
 from cpgflow.runtime import Block, In, Out, register
+from cpgflow.runtime.block import MAX_ELEMENTS, MAX_PORTS
 
 
 class _Vector(BaseModel):
-    size: int = Field(ge=1, description="length of the input vector")
+    size: int = Field(ge=1, le=MAX_ELEMENTS, description="length of the input vector")
 
 
 @register
@@ -77,13 +78,17 @@ class Concat(Block):
 
     class Params(BaseModel):
         sizes: list[int | None] = Field(
-            min_length=1, description="length of each input vector; null for a scalar input"
+            min_length=1,
+            max_length=MAX_PORTS,
+            description="length of each input vector; null for a scalar input",
         )
 
         @model_validator(mode="after")
         def _positive(self):
             if any(s is not None and s < 1 for s in self.sizes):
                 raise ValueError(f"sizes must be >= 1 or null, got {self.sizes}")
+            if sum(1 if s is None else s for s in self.sizes) > MAX_ELEMENTS:
+                raise ValueError(f"the joined vector is longer than {MAX_ELEMENTS:,} (MAX_ELEMENTS)")
             return self
 
     def input_ports(self):

@@ -24,18 +24,29 @@ execution modes: with the batch axis (numpy arrays of shape ``(B, *shape)``) and
 
 from __future__ import annotations
 
+import difflib
 import inspect
+import math
+import types
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Annotated, Any, ClassVar, Protocol
+from typing import TYPE_CHECKING, Annotated, Any, ClassVar, Literal, Protocol, Union, get_args, get_origin
 
 import numpy as np
-from pydantic import BaseModel, BeforeValidator, ConfigDict, ValidationError
+from pydantic import AfterValidator, BaseModel, BeforeValidator, ConfigDict, Field, ValidationError
 
 from . import mathns
 from .errors import ParameterError
 
 DTYPES = ("float64", "int64", "bool")
+
+#: at most this many input plus output ports per block (a ``Sum`` of ``n`` inputs, ``sensors``)
+MAX_PORTS = 1024
+#: at most this many elements per instance in one port, state or constant (2**24: 128 MiB of float64)
+MAX_ELEMENTS = 2**24
+#: at most this many axes per shape
+MAX_DIMS = 16
+_INT64 = 2**63 - 1
 
 
 @dataclass(frozen=True)
@@ -140,6 +151,48 @@ PER_INSTANCE = "per_instance"
 #: A float parameter that may also be given one value per batch instance (a list of length B).
 PerInstanceFloat = Annotated[float | list[float], BeforeValidator(_as_list), PER_INSTANCE]
 
+#: Field metadata of a parameter that may be nan or ±inf (every other float must be finite):
+#: ``x: Annotated[float, NONFINITE] = ...``
+NONFINITE = "nonfinite"
+
+
+def size_text(shape: tuple[int, ...] | list[int], itemsize: int = 8) -> str:
+    """'10,000,000,000 elements (74.5 GiB as float64)'."""
+    n = math.prod(shape)
+    size, unit = float(n * itemsize), "B"
+    for unit in ("B", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB"):
+        if size < 1024 or unit == "EiB":
+            break
+        size /= 1024
+    return f"{n:,} elements ({size:.1f} {unit} as float64)"
+
+
+def check_size(shape: tuple[int, ...] | list[int], what: str) -> str | None:
+    """Why ``shape`` is too large to allocate per instance, or None."""
+    if len(shape) > MAX_DIMS:
+        return f"{what} has {len(shape)} axes; the limit is {MAX_DIMS} (MAX_DIMS in cpgflow.runtime.block)"
+    if math.prod(shape) > MAX_ELEMENTS:
+        return (
+            f"{what} {list(shape)} has {size_text(shape)} per instance; the limit is "
+            f"{MAX_ELEMENTS:,} elements (MAX_ELEMENTS in cpgflow.runtime.block)"
+        )
+    return None
+
+
+def _bounded_shape(shape: list[int]) -> list[int]:
+    why = check_size(shape, "shape")
+    if why:
+        raise ValueError(why)
+    return shape
+
+
+#: A per-instance shape parameter: non-negative axes, at most MAX_ELEMENTS elements (checked before
+#: anything is allocated).
+Shape = Annotated[list[Annotated[int, Field(ge=0)]], AfterValidator(_bounded_shape)]
+
+#: A parameter that sets a number of ports (``Sum``'s ``n``): 1 .. MAX_PORTS.
+PortCount = Annotated[int, Field(ge=1, le=MAX_PORTS)]
+
 
 class Block:
     """Base class of every block. Subclasses declare ports, ``Params``, ``states``, and define
@@ -181,10 +234,23 @@ class Block:
     # ----- parameters -------------------------------------------------------------------------
     @classmethod
     def validate_params(cls, params: dict[str, Any]) -> BaseModel:
+        """``Params`` from ``params``, strictly: a bool is not a number, a string is not a number
+        or a bool, every float is finite (unless its field is marked ``NONFINITE``), every int
+        fits in int64. A :class:`ParameterError` names the type, parameter and value; its
+        ``param`` attribute is the parameter's name (None when it is not one parameter's)."""
+        fields = cls.Params.model_fields
+        for name, value in params.items():
+            if name not in fields:
+                continue  # pydantic reports it, with a "did you mean"
+            why = strictly(fields[name].annotation, value, NONFINITE in fields[name].metadata)
+            if why:
+                raise param_error(f"{cls.__name__} parameter '{name}': {why}", name)
         try:
             return cls.Params(**params)
         except ValidationError as exc:
-            raise ParameterError(format_validation(cls.__name__, exc, params)) from None
+            errs = exc.errors()
+            first = str(errs[0]["loc"][0]) if errs and errs[0]["loc"] else None
+            raise param_error(format_validation(cls.__name__, exc, params, list(fields)), first) from None
 
     def _bind_params(self) -> None:
         for name in type(self.params).model_fields:
@@ -302,18 +368,128 @@ def port_dict(p: Port) -> dict[str, Any]:
     return d
 
 
-def format_validation(type_name: str, exc: ValidationError, given: dict[str, Any]) -> str:
-    """One line per pydantic error: parameter, what was expected, what was given."""
+def param_error(message: str, param: str | None) -> ParameterError:
+    """A :class:`ParameterError` that says which parameter is at fault (``exc.param``), so that a
+    graph file's loader can point at its line."""
+    exc = ParameterError(message)
+    exc.param = param  # type: ignore[attr-defined]  # which parameter, for the caller's location
+    return exc
+
+
+def format_validation(
+    type_name: str, exc: ValidationError, given: dict[str, Any], fields: list[str] | None = None
+) -> str:
+    """One line per pydantic error: parameter, what was expected, what was given; an unknown
+    parameter with the closest known name."""
     lines = []
     for err in exc.errors():
         loc = ".".join(str(x) for x in err["loc"]) or "?"
         if err["type"] == "extra_forbidden":
-            lines.append(f"{type_name} has no parameter '{loc}'")
+            known = list(fields or ())
+            close = difflib.get_close_matches(str(err["loc"][0]), known, n=1)
+            listed = f" (parameters: {', '.join(known) or 'none'})"
+            hint = f" — did you mean '{close[0]}'?" if close else listed
+            lines.append(f"{type_name} has no parameter '{loc}'{hint}")
             continue
         got = given.get(str(err["loc"][0]), None) if err["loc"] else None
-        msg = err["msg"]
-        lines.append(f"{type_name} parameter '{loc}': {msg}" + (f" (got {got!r})" if got is not None else ""))
+        msg = err["msg"].removeprefix("Value error, ")
+        given_text = f" (got {shown(got)})" if got is not None else ""
+        lines.append(f"{type_name} parameter '{loc}': {msg}{given_text}")
     return "; ".join(lines)
+
+
+def shown(value: Any, limit: int = 60) -> str:
+    """A parameter value as a graph file spells it: true, .nan, -.inf, 'text', [1, 2]."""
+    if isinstance(value, (bool, np.bool_)):
+        return "true" if value else "false"
+    if isinstance(value, (float, np.floating)) and not math.isfinite(value):
+        return ".nan" if math.isnan(value) else (".inf" if value > 0 else "-.inf")
+    text = repr(value)
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+# ----- strict numbers ----------------------------------------------------------------------------
+_NUMBER = (int, float)
+_NONE = type(None)
+
+
+def strictly(annotation: Any, value: Any, nonfinite: bool = False) -> str | None:
+    """Why ``value`` must not be accepted for ``annotation`` although pydantic's lax mode would
+    (a bool as a number, a string as a number or bool, 1 as true, nan, an int beyond int64), or
+    None. Anything else is left to pydantic."""
+    why = _strict(annotation, value, nonfinite)
+    return None if why is _OK else why
+
+
+_OK = ""  # accepted; any other str: the reason
+
+
+def _strict(ann: Any, value: Any, nonfinite: bool) -> str:
+    origin, args = get_origin(ann), get_args(ann)
+    if origin is Annotated:
+        return _strict(args[0], value, nonfinite or NONFINITE in args[1:])
+    if origin is Union or origin is types.UnionType:
+        reasons = [_strict(a, value, nonfinite) for a in args]
+        if _OK in reasons:
+            return _OK
+        return next((r for r in reasons if r != _MISMATCH), _MISMATCH)
+    if origin is Literal:
+        return _OK  # pydantic compares values; 1 is not accepted for a str literal
+    if ann is Any or ann is object or isinstance(ann, type) and issubclass(ann, BaseModel):
+        return _OK
+    if origin in (list, tuple, set, frozenset) or ann in (list, tuple, set, frozenset):
+        if not isinstance(value, (list, tuple)):
+            return _MISMATCH if not isinstance(value, np.ndarray) else _OK
+        if not args:
+            return _OK
+        if origin is tuple and not (len(args) == 2 and args[1] is Ellipsis):
+            items = list(zip(args, value))
+        else:
+            items = [(args[0], v) for v in value]
+        for i, (a, v) in enumerate(items):
+            why = _strict(a, v, nonfinite)
+            if why and why is not _MISMATCH:
+                return f"item {i}: {why}"
+            if why:
+                return _MISMATCH
+        return _OK
+    if origin is dict or ann is dict:
+        if not isinstance(value, dict):
+            return _MISMATCH
+        if len(args) == 2:
+            for k, v in value.items():
+                why = _strict(args[1], v, nonfinite)
+                if why:
+                    return f"'{k}': {why}" if why is not _MISMATCH else _MISMATCH
+        return _OK
+    return _leaf(ann, value, nonfinite)
+
+
+_MISMATCH = "has the wrong type"
+
+
+def _leaf(ann: Any, value: Any, nonfinite: bool) -> str:
+    if ann is _NONE:
+        return _OK if value is None else _MISMATCH
+    if ann is bool:
+        if isinstance(value, (bool, np.bool_)):
+            return _OK
+        return f"expects true or false, got {shown(value)}"
+    if ann in _NUMBER:
+        kind = "an int" if ann is int else "a number"
+        if isinstance(value, (bool, np.bool_)):
+            return f"expects {kind}, got the bool {shown(value)} (a bool is not a number)"
+        if isinstance(value, str):
+            return f"expects {kind}, got the string {shown(value)}"
+        if isinstance(value, (int, np.integer)):
+            if ann is int and abs(int(value)) > _INT64:
+                return f"{value} does not fit in a 64-bit int"
+            if ann is float and abs(int(value)) > 2**1023:
+                return f"{shown(value)} is too large for a float"
+        if isinstance(value, (float, np.floating)) and not math.isfinite(value) and not nonfinite:
+            return f"must be finite, got {shown(value)}"
+        return _OK
+    return _OK
 
 
 def call_plan(fn: Callable, ports: list[str], states: list[str], what: str) -> list[tuple[str, str]]:

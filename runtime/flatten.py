@@ -7,18 +7,22 @@ Subgraph members get dotted names ('post.hyst'); their ports are probed as 'post
 
 from __future__ import annotations
 
+import difflib
 import math
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .block import Block, Port
+from .block import MAX_PORTS, Block, Port, check_size, shown
 from .errors import CpgflowError, ErrorList, GraphError, Location, ParameterError
 from .nodes import ALL, Node, parse_ref
 
 if TYPE_CHECKING:
     from .graph import Graph
+
+#: at most this many blocks in a flattened graph (subgraphs included, each instance counted)
+MAX_BLOCKS = 1_000_000
 
 
 @dataclass(frozen=True)
@@ -94,12 +98,27 @@ class _Scope:
         self.graph, self.prefix, self.bindings, self.node = graph, prefix, bindings, node
         self.flat, self.errors = flat, errors
         self.subscopes: dict[str, _Scope] = {}
+        # where the parent wires each bound input: a wrong wire is reported there, in the
+        # including file, not at the member that reads the input inside the subgraph's file
+        self.bound_at: dict[str, Location | None] = {}
+        self._consumers: dict[str, Port] | None = None
+
+    def wire_of(self, ref: str, where: Location | None) -> Location | None:
+        """Where the wire that brings ``ref`` into this scope is written: ``where`` itself unless
+        ``ref`` reads an input bound by the parent (then the parent's wire, recursively)."""
+        head, _, port = ref.partition(".")
+        if head == "inputs" and self.bindings is not None and self.bound_at.get(port) is not None:
+            return self.bound_at[port]
+        return where
 
     def full(self, name: str) -> str:
         return self.prefix + name
 
     def resolve(self, ref: str, where: Location | None) -> Source:
-        head, port = parse_ref(ref)
+        try:
+            head, port = parse_ref(ref)
+        except GraphError as exc:
+            raise GraphError(exc.message, where) from None
         if "." in head:
             return self.resolve_dotted(ref, where)
         if head == "inputs":
@@ -116,8 +135,6 @@ class _Scope:
                 raise _Unbound(port)
             return bound
         if head not in self.graph.nodes:
-            import difflib
-
             close = difflib.get_close_matches(head, list(self.graph.nodes), n=1)
             hint = f" — did you mean '{close[0]}'?" if close else ""
             raise GraphError(f"'{ref}': no block named '{head}'{hint}", where)
@@ -170,7 +187,7 @@ def flatten(graph: Graph) -> FlatGraph:
     flat.top = top
     _instantiate(top, {}, errors)
     flat.dt = _tick_seconds(graph, flat, errors)
-    _infer_top_inputs(top, flat)
+    _infer_top_inputs(top, flat, errors)
     _wire(top, errors)
     if not errors:
         _exposed(top, flat, errors)
@@ -195,7 +212,23 @@ def _instantiate(scope: _Scope, overrides: dict[str, tuple[Any, Location | None]
         mine.setdefault(member, {})[rest] = val
     for name, node in g.nodes.items():
         ov = mine.get(name, {})
+        if len(scope.flat.blocks) >= MAX_BLOCKS:
+            raise GraphError(
+                f"graph '{scope.flat.graph.label}' has more than {MAX_BLOCKS:,} blocks with its subgraphs "
+                f"flattened (MAX_BLOCKS in cpgflow.runtime.flatten); stopped at '{scope.full(name)}'",
+                node.where(),
+            )
         if node.is_subgraph:
+            if node.rate is not None:
+                # a rate multiplied into every member would silently retime the subgraph's own
+                # delays and windows (counted in ticks); its blocks say their rates themselves
+                errors.append(
+                    GraphError(
+                        f"'{scope.full(name)}' is a subgraph ({node.subgraph.label}): 'rate' applies to "
+                        f"blocks only; give 'rate' to the blocks of its file",
+                        node.where("rate"),
+                    )
+                )
             sub_ov = {k: (v, node.where("params", k)) for k, v in node.params.items()}
             sub_ov.update(ov)
             sub = _Scope(node.subgraph, scope.full(name) + ".", {}, node, scope.flat, errors)
@@ -214,14 +247,40 @@ def _instantiate(scope: _Scope, overrides: dict[str, tuple[Any, Location | None]
         try:
             block = cls(**params)
         except ParameterError as exc:
-            bad = _bad_param(exc, params)
+            bad = getattr(exc, "param", None) or _bad_param(exc, params)
+            bad = bad if bad in params else None
             where = ov[bad][1] if bad in ov else node.where("params", bad) if bad else node.where()
-            errors.append(ParameterError(f"block '{scope.full(name)}': {exc.message}", where))
+            # an error inside a file the parameter names (a weight file) is located there
+            errors.append(ParameterError(f"block '{scope.full(name)}': {exc.message}", exc.where or where))
             continue
         fb = FlatBlock(scope.full(name), block, node.rate or block.rate, node, scope.prefix[:-1])
+        too_large = _too_large(fb.name, block)
+        if too_large:
+            errors.append(GraphError(too_large, node.where()))
+            continue
         fb.in_ports = {p.name: p for p in block.input_ports()}
         fb.out_ports = {p.name: p for p in block.output_ports()}
         scope.flat.blocks[fb.name] = fb
+
+
+def _too_large(name: str, block: Block) -> str | None:
+    """Why ``block`` cannot be built (too many ports, a port or state too large to allocate)."""
+    ins, outs = block.input_ports(), block.output_ports()
+    if len(ins) + len(outs) > MAX_PORTS:
+        return (
+            f"{block.type_name} block '{name}' has {len(ins) + len(outs):,} ports; the limit is "
+            f"{MAX_PORTS:,} per block (MAX_PORTS in cpgflow.runtime.block)"
+        )
+    for kind, shapes in (
+        ("input", ((p.name, p.shape) for p in ins)),
+        ("output", ((p.name, p.shape) for p in outs)),
+        ("state", ((v.name, v.shape) for v in block.state_vars())),
+    ):
+        for pname, shape in shapes:
+            why = check_size(tuple(shape), f"{kind} '{pname}' of shape")
+            if why:
+                return f"{block.type_name} block '{name}': {why}"
+    return None
 
 
 def _tick_seconds(graph: Graph, flat: FlatGraph, errors: list) -> float | None:
@@ -254,33 +313,91 @@ def _bad_param(exc: ParameterError, params: dict[str, Any]) -> str | None:
     return None
 
 
-def _infer_top_inputs(top: _Scope, flat: FlatGraph) -> None:
-    """Dtype/shape of the graph's own inputs: declared, else taken from the first consumer."""
+def _infer_top_inputs(top: _Scope, flat: FlatGraph, errors: list) -> None:
+    """Dtype/shape of the graph's own inputs: declared, else taken from the first consumer; a
+    default must be a value of that dtype and shape."""
     for name, spec in top.graph.inputs.items():
-        like = _first_consumer(top, name, flat)
+        like = _first_consumer(top, name) if spec.dtype is None or spec.shape is None else None
         dtype = spec.dtype or (like.dtype if like else "float64")
         shape = tuple(spec.shape) if spec.shape is not None else (like.shape if like else ())
-        flat.inputs[name] = Port(name, dtype, shape, spec.unit, None, spec.doc or "", spec.default)
+        port = Port(name, dtype, shape, spec.unit, None, spec.doc or "", spec.default)
+        why = _bad_default(port)
+        if why:
+            errors.append(GraphError(f"input '{name}': {why}", _default_at(top, name)))
+        flat.inputs[name] = port
 
 
-def _first_consumer(scope: _Scope, input_name: str, flat: FlatGraph) -> Port | None:
-    for name, node in scope.graph.nodes.items():
-        if node.is_subgraph:
-            ports = list(node.subgraph.inputs)
-        else:
-            fb = flat.blocks.get(scope.full(name))
-            ports = list(fb.in_ports) if fb is not None else []
-        for port, ref in _connections(scope, name, node, ports, None).items():
-            if ref == f"inputs.{input_name}":
-                if node.is_subgraph:
-                    found = _first_consumer(scope.subscopes[name], port, flat)
-                    if found is not None:
-                        return found
-                else:
-                    fb = flat.blocks.get(scope.full(name))
-                    if fb is not None and port in fb.in_ports:
-                        return fb.in_ports[port]
+def _default_at(scope: _Scope, name: str) -> Location | None:
+    g = scope.graph
+    return g.pos.at(("inputs", name, "default")) if g.pos else None
+
+
+def _bad_default(port: Port) -> str | None:
+    """Why ``port.default`` is no value of the port's dtype and shape (a bool is not a number,
+    a string is none; a float is finite), or None."""
+    value = port.default
+    if value is None:
+        return None
+    items = _leaves(value)
+    if items is None:
+        return f"default {shown(value)} is not a {port.type_str} value (a number or a list of numbers)"
+    for x in items:
+        if port.dtype == "bool" and not isinstance(x, bool):
+            return f"default {shown(value)} is not a bool value (true or false)"
+        if port.dtype != "bool" and (isinstance(x, bool) or not isinstance(x, (int, float))):
+            kind = "an int" if port.dtype == "int64" else "a number"
+            return f"default {shown(value)} of a {port.type_str} input: {shown(x)} is not {kind}"
+        if port.dtype == "int64" and isinstance(x, float):
+            return f"default {shown(value)} of an int64 input: {shown(x)} is not an int"
+        if port.dtype == "int64" and abs(x) > 2**63 - 1:
+            return f"default {shown(value)} does not fit in int64"
+        if isinstance(x, float) and not math.isfinite(x):
+            return f"default {shown(value)} must be finite"
+    try:
+        arr = np.asarray(value, dtype=port.dtype)
+        np.broadcast_to(arr, port.shape)
+    except (ValueError, OverflowError):
+        return f"default {shown(value)} does not fit the input's shape {list(port.shape)}"
     return None
+
+
+def _leaves(value: Any) -> list[Any] | None:
+    """The scalars of a nested list (None if it holds anything else: a string, a mapping)."""
+    if isinstance(value, (list, tuple)):
+        out: list[Any] = []
+        for v in value:
+            sub = _leaves(v)
+            if sub is None:
+                return None
+            out += sub
+        return out
+    return [value] if isinstance(value, (bool, int, float)) else None
+
+
+def _first_consumer(scope: _Scope, input_name: str) -> Port | None:
+    """The port of the first block (in file order, through subgraphs) that reads ``inputs.NAME``
+    of ``scope``; one pass over the scope for all its inputs."""
+    if scope._consumers is None:
+        found: dict[str, Port] = {}
+        for name, node in scope.graph.nodes.items():
+            if node.is_subgraph:
+                ports = list(node.subgraph.inputs)
+            else:
+                fb = scope.flat.blocks.get(scope.full(name))
+                ports = list(fb.in_ports) if fb is not None else []
+            for port, ref in _connections(scope, name, node, ports, None).items():
+                head, _, iname = ref.partition(".")
+                if head != "inputs" or iname in found:
+                    continue
+                if node.is_subgraph:
+                    like = _first_consumer(scope.subscopes[name], port)
+                else:
+                    fb = scope.flat.blocks.get(scope.full(name))
+                    like = fb.in_ports.get(port) if fb is not None else None
+                if like is not None:
+                    found[iname] = like
+        scope._consumers = found
+    return scope._consumers.get(input_name)
 
 
 def _outputs_of(scope: _Scope, name: str) -> list[str] | None:
@@ -310,8 +427,6 @@ def _connections(
     where = node.where("inputs", ALL)
     if outs is None:
         if errors is not None:
-            import difflib
-
             close = difflib.get_close_matches(src, [*scope.graph.nodes, "inputs"], n=1)
             hint = f" — did you mean '{close[0]}'?" if close else ""
             errors.append(GraphError(f"{scope.full(name)}: inputs '*': no block named '{src}'{hint}", where))
@@ -349,6 +464,7 @@ def _wire(scope: _Scope, errors: list) -> None:
                     continue
                 try:
                     bindings[port] = scope.resolve(ref, where)
+                    sub.bound_at[port] = scope.wire_of(ref, where)
                 except GraphError as exc:
                     errors.append(exc)
                 except _Unbound as ub:
@@ -362,7 +478,15 @@ def _wire(scope: _Scope, errors: list) -> None:
                     pass
             for iname, spec in sub.graph.inputs.items():
                 if iname not in bindings and spec.default is not None:
+                    like = _first_consumer(sub, iname) if spec.dtype is None or spec.shape is None else None
+                    dtype = spec.dtype or (like.dtype if like else "float64")
+                    shape = tuple(spec.shape) if spec.shape is not None else (like.shape if like else ())
+                    why = _bad_default(Port(iname, dtype, shape, default=spec.default))
+                    if why:
+                        errors.append(GraphError(f"input '{iname}': {why}", _default_at(sub, iname)))
+                        continue
                     bindings[iname] = Source("const", value=spec.default)
+                    sub.bound_at[iname] = _default_at(sub, iname)
             _wire(sub, errors)
             continue
         fb = flat.blocks.get(scope.full(name))
@@ -371,8 +495,6 @@ def _wire(scope: _Scope, errors: list) -> None:
         connections = _connections(scope, name, node, list(fb.in_ports), errors)
         for port, ref in connections.items():
             if port not in fb.in_ports:
-                import difflib
-
                 close = difflib.get_close_matches(port, list(fb.in_ports), n=1)
                 hint = (
                     f" — did you mean '{close[0]}'?"
@@ -407,7 +529,9 @@ def _wire(scope: _Scope, errors: list) -> None:
                 continue
             err = _type_mismatch(fb, port, src, flat)
             if err:
-                errors.append(GraphError(err, where))
+                wire = scope.wire_of(ref, where)
+                via = f" (through subgraph input {scope.prefix}{parse_ref(ref)[1]})" if wire != where else ""
+                errors.append(GraphError(err + via, wire))
                 continue
             fb.inputs[port] = src
         for port, p in fb.in_ports.items():
@@ -427,9 +551,10 @@ def _wire(scope: _Scope, errors: list) -> None:
 
 def _type_mismatch(fb: FlatBlock, port: str, src: Source, flat: FlatGraph) -> str | None:
     want = fb.in_ports[port]
-    have = flat.port_of(src)
     if src.kind == "const":
-        return None
+        why = _bad_default(Port(port, want.dtype, want.shape, default=src.value))
+        return f"{fb.name}.{port} ({want.type_str}): {why}" if why else None
+    have = flat.port_of(src)
     if have.dtype != want.dtype:
         return f"{fb.name}.{port} expects {want.dtype}, got {have.dtype} from {src}"
     if have.shape != want.shape:
