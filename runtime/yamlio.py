@@ -249,7 +249,9 @@ class _Builder:
         except yaml.MarkedYAMLError:
             raise
         except Exception as exc:  # int('9'*5000), a timestamp of month 13, ...: not a value
-            raise GraphError(f"cannot read the value {node.value[:40]!r}: {exc}", self.where(node)) from None
+            why = f"a number of {len(node.value):,} digits is too long" if "digits" in str(exc) else str(exc)
+            shown = node.value if len(node.value) <= 40 else node.value[:37] + "..."
+            raise GraphError(f"cannot read the value '{shown}': {why}", self.where(node)) from None
 
     def _mapping(self, node: yaml.MappingNode, path: tuple) -> dict[Any, Any]:
         out: dict[Any, Any] = {}
@@ -289,15 +291,23 @@ class _Builder:
     def _key(self, knode: yaml.Node) -> Any:
         target = _target(knode)
         if not isinstance(target, yaml.ScalarNode):
-            raise GraphError("mapping keys must be plain scalars", self.where(knode))
+            raise GraphError(
+                "a mapping key must be a name or a number, not a mapping or a list", self.where(knode)
+            )
         key = self._scalar(target)
+        if key is None:
+            raise GraphError("a mapping key is empty (null): give it a name", self.where(knode))
         if isinstance(key, bool) and target.value.lower() not in ("true", "false"):
             raise GraphError(
                 f"key '{target.value}' reads as the boolean {key} in YAML; quote it ('{target.value}')",
                 self.where(knode),
             )
         if not isinstance(key, (str, int, float, bool)):
-            raise GraphError("mapping keys must be plain scalars", self.where(knode))
+            raise GraphError(
+                f"a mapping key must be a name or a number, got the {type(key).__name__} "
+                f"'{target.value}' (quote it)",
+                self.where(knode),
+            )
         return key
 
 
@@ -371,11 +381,18 @@ def load_yaml(text: str, file: str) -> tuple[Any, Positions]:
         if problem == "exceeded maximum nesting depth":  # libyaml's own limit (1,000) came first
             problem = f"nested more than {MAX_DEPTH} levels deep (the limit, yamlio.MAX_DEPTH)"
             raise GraphError(problem, where) from None
+        if mark is not None and "tab" not in problem and _char_at(text, mark.line, mark.column) == "\t":
+            problem += " (a tab: YAML indents with spaces)"
         raise GraphError(f"invalid YAML: {problem}", where) from None
     except yaml.YAMLError as exc:  # a reader error: check_text lets none through, but be sure
         raise GraphError(f"invalid YAML: {exc}", Location(file)) from None
     finally:
         loader.dispose()
+
+
+def _char_at(text: str, line: int, column: int) -> str:
+    lines = text.split("\n", line + 1)
+    return lines[line][column : column + 1] if line < len(lines) else ""
 
 
 def read_text(path: str | os.PathLike, what: str = "graph file", where: Location | None = None) -> str:

@@ -1,0 +1,2 @@
+blocks:
+  drive: {type: Constant, doc: 2026-13-45}

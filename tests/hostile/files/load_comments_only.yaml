@@ -1,0 +1,3 @@
+# a graph file with nothing but comments
+# blocks:
+#   drive: {type: Constant}

@@ -1,0 +1,3 @@
+# CRLF line ends
+blocks:
+  drive: {type: Nope}

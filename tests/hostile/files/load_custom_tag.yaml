@@ -1,0 +1,1 @@
+blocks: !include other.yaml

@@ -1,0 +1,1 @@
+blocks: !graph {drive: {type: Constant}}

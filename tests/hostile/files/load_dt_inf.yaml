@@ -1,0 +1,3 @@
+dt: .inf
+blocks:
+  drive: {type: Constant, params: {value: 1.0}}

@@ -1,0 +1,3 @@
+dt: .nan
+blocks:
+  drive: {type: Constant, params: {value: 1.0}}

@@ -1,0 +1,3 @@
+dt: true
+blocks:
+  drive: {type: Constant, params: {value: 1.0}}

@@ -1,0 +1,3 @@
+# a terminal escape: [31m red
+blocks:
+  drive: {type: Constant}

@@ -1,0 +1,3 @@
+extends: load_folder.yaml
+blocks:
+  drive: {type: Constant}

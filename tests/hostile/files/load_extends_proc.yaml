@@ -1,0 +1,3 @@
+extends: /proc/self/environ
+blocks:
+  drive: {type: Constant}

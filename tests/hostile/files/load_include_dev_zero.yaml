@@ -1,0 +1,3 @@
+blocks:
+  zero:
+    graph: /dev/zero

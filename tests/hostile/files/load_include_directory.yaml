@@ -1,0 +1,3 @@
+blocks:
+  sub:
+    graph: load_folder.yaml

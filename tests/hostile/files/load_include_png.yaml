@@ -1,0 +1,3 @@
+blocks:
+  pic:
+    graph: picture.png

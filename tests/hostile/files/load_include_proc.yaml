@@ -1,0 +1,3 @@
+blocks:
+  mem:
+    graph: /proc/meminfo

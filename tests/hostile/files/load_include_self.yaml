@@ -1,0 +1,3 @@
+blocks:
+  me:
+    graph: load_include_self.yaml

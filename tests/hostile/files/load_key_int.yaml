@@ -1,0 +1,2 @@
+blocks:
+  1: {type: Constant}

@@ -1,0 +1,3 @@
+blocks:
+  base: &m {type: Constant}
+  *m : {type: Constant}

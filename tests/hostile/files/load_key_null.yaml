@@ -1,0 +1,2 @@
+blocks:
+  ~: {type: Constant}

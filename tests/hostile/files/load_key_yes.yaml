@@ -1,0 +1,2 @@
+blocks:
+  yes: {type: Constant}

@@ -1,0 +1,3 @@
+blocks:
+  base: &g {type: Constant}
+  drive: {<<: [*g, 3]}

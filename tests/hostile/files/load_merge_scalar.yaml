@@ -1,0 +1,2 @@
+blocks:
+  drive: {<<: 5, type: Constant}

@@ -1,0 +1,2 @@
+name: lonely
+doc: a graph with a name and nothing else

@@ -1,0 +1,1 @@
+blocks: !!python/object/apply:os.system [echo pwned]

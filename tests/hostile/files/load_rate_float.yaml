@@ -1,0 +1,4 @@
+blocks:
+  drive:
+    type: Constant
+    rate: 2.5

@@ -1,0 +1,2 @@
+blocks: &b
+  drive: {type: Constant, doc: *b}

@@ -1,0 +1,2 @@
+blocks:
+	drive: {type: Constant}

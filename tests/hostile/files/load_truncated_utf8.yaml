@@ -1,0 +1,3 @@
+blocks:
+  drive: {type: Constant}
+# ends inside a character â‚

@@ -1,0 +1,3 @@
+# would open a web browser if imported
+blocks:
+  fly: {type: "antigravity:Fly"}

@@ -1,0 +1,2 @@
+blocks:
+  run: {type: "os:system"}
