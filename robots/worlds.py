@@ -16,7 +16,8 @@ sources and scripted predator events::
 
 The terrain is one heightfield (cells of ``cell`` m, row index along y, column index along x);
 without one the floor is a plane at z = 0. Rough terrain and its holes are drawn from ``seed``,
-so a world file always builds the same ground. Validation errors name ``file:line:column``.
+so a world file always builds the same ground. Validation errors name ``file:line:column``;
+numbers are finite, and true/false is no number.
 
 Nothing here imports pybullet: robots/env.py builds a world into a physics client.
 """
@@ -24,13 +25,15 @@ Nothing here imports pybullet: robots/env.py builds a world into a physics clien
 from __future__ import annotations
 
 import math
+import types
+import typing
 from pathlib import Path
-from typing import Annotated, Literal
+from typing import Annotated, Any, Literal
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
-from cpgflow.runtime.errors import CpgflowError, ErrorList
+from cpgflow.runtime.errors import CpgflowError, ErrorList, Location
 from cpgflow.runtime.yamlio import Positions, load_yaml_file
 
 WORLDS_DIR = Path(__file__).parent / "worlds"
@@ -43,8 +46,30 @@ class WorldError(CpgflowError):
     """A world file is malformed (names file:line:column)."""
 
 
+def _numeric(annotation: Any) -> bool:
+    """A field of this annotation holds a number (int, float, or one of them or None)."""
+    if annotation in (int, float):
+        return True
+    if typing.get_origin(annotation) in (typing.Union, types.UnionType):
+        args = set(typing.get_args(annotation))
+        return bool(args & {int, float}) and bool not in args and args <= {int, float, type(None)}
+    return False
+
+
 class _Model(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+    @model_validator(mode="before")
+    @classmethod
+    def _no_bool_number(cls, data: Any) -> Any:
+        if isinstance(data, dict):
+            for key, v in data.items():
+                field = cls.model_fields.get(key) if isinstance(key, str) else None
+                if isinstance(v, bool) and field is not None and _numeric(field.annotation):
+                    raise ValueError(
+                        f"{key}: expects a number, got {str(v).lower()} (a bool is not a number)"
+                    )
+        return data
 
 
 class Floor(_Model):
@@ -121,7 +146,7 @@ class Terrain(_Model):
     start_height: float = Field(0.0, description="height of the first segment, m")
     width: float = Field(2.0, gt=0, description="extent along y, m")
     cell: float = Field(0.02, gt=0, le=0.1, description="heightfield cell, m")
-    seed: int = 0
+    seed: int = Field(0, ge=0, le=2**32 - 1, description="seed of the rough bumps and the holes")
 
 
 class Obstacle(_Model):
@@ -199,6 +224,9 @@ def load_world(path: str | Path) -> World:
         if not p.exists():
             shipped = ", ".join(sorted(f.stem for f in WORLDS_DIR.glob("*.yaml")))
             raise WorldError(f"no world '{path}' (shipped worlds: {shipped})")
+    if p.exists() and not p.is_file():
+        kind = "a folder" if p.is_dir() else "not a regular file (a device, FIFO or socket)"
+        raise WorldError(f"world file is {kind}", Location(str(path)))
     try:
         data, pos = load_yaml_file(p)
     except CpgflowError as exc:

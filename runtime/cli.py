@@ -90,7 +90,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except SystemExit as exc:  # --help, --version
         return exc.code if isinstance(exc.code, int) else 0
     except CpgflowError as exc:
-        if debug:
+        if debug and not isinstance(exc, CommandLineError):
             traceback.print_exc()
         _print_error(exc)
         if isinstance(exc, CommandLineError) and exc.prog:

@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 import math
 import re
+from typing import Any
 
 from .errors import CpgflowError, Location
 
@@ -97,7 +98,12 @@ def positive_float(text: str) -> float:
 class Parser(argparse.ArgumentParser):
     """An argparse parser whose errors are :class:`CommandLineError` (the CLI prints them, then
     a pointer to --help, and exits with 2) instead of a usage message and ``SystemExit``; an option's bad
-    value reads ``--seed -1: a seed is ...``. Sub-parsers are of this class too."""
+    value reads ``--seed -1: a seed is ...``. Sub-parsers are of this class too. An option is
+    never abbreviated (``--tick`` is no ``--ticks``)."""
+
+    def __init__(self, *args: Any, **kwargs: Any):
+        kwargs.setdefault("allow_abbrev", False)
+        super().__init__(*args, **kwargs)
 
     def _get_value(self, action: argparse.Action, arg_string: str):  # type: ignore[override]
         try:

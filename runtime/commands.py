@@ -160,6 +160,12 @@ def _args_draw(p: argparse.ArgumentParser) -> None:
 
 def _draw(args: argparse.Namespace) -> int:
     allow_imports(args)
+    from .draw import SUFFIXES
+
+    if Path(args.output).suffix.lower() not in SUFFIXES:
+        raise option_error(
+            "--output", args.output, f"the suffix picks the format, one of {', '.join(SUFFIXES)}"
+        )
     graph = load_graph(args.graph, args.set)
     writable_file("--output", args.output)
     out = graph.draw(args.output)
@@ -244,13 +250,29 @@ def _run(args: argparse.Namespace) -> int:
     allow_imports(args)
     graph = load_graph(args.graph, args.set)
     flat = graph.validate()
+    for ref in args.probe:
+        try:
+            flat.resolve(ref)
+        except CpgflowError as exc:
+            raise option_error("--probe", ref, exc.message) from None
     probes = args.probe or None
     if not graph.probes and not probes and args.record:
         probes = [str(s) for s in flat.outputs.values()]  # nothing probed: the outputs
     inputs = load_inputs(args.input, sorted(flat.inputs)) if args.input else {}
+    for name, port in flat.inputs.items():
+        if name not in inputs and port.default is None:
+            if args.input:
+                raise RunError(f"no key '{name}': graph input '{name}' has no default", Location(args.input))
+            raise CommandLineError(
+                f"graph input '{name}' ({port.type_str}) has no default: give --input FILE.npz "
+                f"with an array '{name}'"
+            )
     ticks = DEFAULT_TICKS if args.ticks is None else args.ticks
     batch = args.batch or 1
-    record = writable_file("--record", _npz(args.record)) if args.record else None
+    record = None
+    if args.record:
+        writable_file("--record", args.record)  # a folder is no recording
+        record = writable_file("--record", _npz(args.record))
     with graph.build(batch=batch, seed=args.seed, probes=probes) as sim:
         start = time.perf_counter()
         try:
@@ -323,6 +345,10 @@ def load_inputs(path: str, names: Sequence[str]) -> dict[str, np.ndarray]:
                 arr = z[key]
             except (OSError, ValueError, EOFError, zipfile.BadZipFile) as exc:
                 raise RunError(f"key '{key}': cannot read its array: {exc}", where) from None
+            if not isinstance(arr, np.ndarray):  # a member of the zip that is no .npy
+                raise RunError(
+                    f"key '{key}': not an array (np.save format) but {len(arr)} other bytes", where
+                )
             if arr.dtype.kind not in "biuf":
                 raise RunError(f"key '{key}': holds {arr.dtype} values; an input is numbers", where)
             if arr.dtype.kind == "f" and not np.isfinite(arr).all():

@@ -1,58 +1,96 @@
 """The main job, ``cpgflow run`` without a graph: the closed loop headless in a world (default the
 Fig. 3B parcours, 600 s simulated, about 40 s of wall time), into a run folder: ``recording.npz``,
 ``summary.json``, ``trajectory.png``, ``period.png``, ``footfall.png``.
+
+The run folder says what happened to the run, whatever happened:
+
+- before the first tick, the previous run's files are removed and ``summary.json`` says
+  ``"status": "running"`` (with the command line and the start time), so a killed run never
+  looks complete;
+- the recording is written in chunks while the run goes (``recording.npz.partial/``), so
+  SIGKILL leaves a loadable prefix (``Recording.load(folder / "recording.npz")``);
+- Ctrl-C or SIGTERM finish the current chunk; the summary says ``interrupted`` with the figures
+  of what ran, and the job exits with 130 or 143;
+- an error (a non-finite value, a full disk) writes the summary ``failed: ...`` with what ran and
+  is reported as the error (exit 2).
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import math
+import shutil
 import sys
 import time
 from collections.abc import Sequence
+from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
-from cpgflow.runtime import Recording
+from cpgflow.robots.worlds import WorldError, resolve
+from cpgflow.runtime import Recording, apply_sets
+from cpgflow.runtime.cliargs import CommandLineError, option_error
+from cpgflow.runtime.commands import writable_folder
 from cpgflow.runtime.files import write_atomic
+from cpgflow.runtime.interrupt import StopOnSignal
+from cpgflow.runtime.recording import RecordingWriter
 
-from .graph import closed_loop_graph, ticks_for, world_of
+from .graph import closed_loop_graph, world_of
 from .metrics import summary
 from .plots import plot_footfall, plot_period, plot_trajectory
 
 #: the main job's defaults; 600 s: the robot crosses the whole parcours (8.5 m)
 MAIN_WORLD, MAIN_SECONDS, MAIN_OUT = "parcours", 600.0, "runs/main"
+RECORDING, SUMMARY = "recording.npz", "summary.json"
+FIGURES = ("trajectory.png", "period.png", "footfall.png")
 
 
 def main_job(args: argparse.Namespace, sets: Sequence[tuple[str, Any]] = ()) -> int:
-    """Run the closed loop headless and write the run folder; a failed or interrupted run keeps
-    what it recorded (``Simulator.partial``) and writes it before the error propagates."""
-    out = Path(args.out or MAIN_OUT)
-    g = closed_loop_graph(world=args.world or MAIN_WORLD, seed=args.seed, sets=sets, gui=args.gui)
-    world = world_of(g)
-    start = time.perf_counter()
-    status = "completed"
-    with g.build(seed=args.seed) as sim:
+    """Run the closed loop headless and write the run folder (see the module's docstring);
+    returns 0, or 128 + the signal that stopped it."""
+    ticks, seconds = getattr(args, "ticks", None), args.seconds
+    if ticks is not None and seconds is not None:
+        raise CommandLineError(f"--ticks {ticks}: give --ticks or --seconds, not both")
+    if args.world:
         try:
-            rec = sim.run(
-                ticks_for(sim.dt, args.seconds or MAIN_SECONDS),
-                progress=False if args.quiet else f"{world.name}",
-            )
-        except BaseException as exc:
-            status = (
-                "interrupted"
-                if isinstance(exc, KeyboardInterrupt)
-                else f"failed: {type(exc).__name__}: {exc}"
-            )
-            if sim.partial is not None and sim.partial.ticks:
-                write_run(out, sim.partial, world, args, status, time.perf_counter() - start)
-                print(
-                    f"run stopped at {sim.t * sim.dt:.1f} s simulated; kept what was recorded in {out}",
-                    file=sys.stderr,
-                )
+            resolve(args.world)
+        except WorldError as exc:
+            if exc.where is None:  # no such world (a world file's own error names its line)
+                raise option_error("--world", args.world, exc.message) from None
             raise
-    summ = write_run(out, rec, world, args, status, time.perf_counter() - start)
-    if not args.quiet:
+    g = closed_loop_graph(world=args.world or MAIN_WORLD, seed=args.seed, gui=args.gui)
+    apply_sets(g, sets)
+    world = world_of(g)  # a bad world file is its located error, before the folder is touched
+    out = writable_folder("--out", args.out or MAIN_OUT)  # a bad --out fails before the run
+    folder = RunFolder(out, world.name, args)
+
+    with g.build(seed=args.seed) as sim:
+        n = ticks if ticks is not None else round((MAIN_SECONDS if seconds is None else seconds) / sim.dt)
+        folder.start(n, sim.dt)
+        start = time.perf_counter()
+        with StopOnSignal() as stop:
+            try:
+                with RecordingWriter(folder.recording) as writer:
+                    sim.run(
+                        n,
+                        progress=False if args.quiet else f"{world.name}",
+                        sink=writer,
+                        stop=stop,
+                        nonfinite="raise",
+                    )
+            except BaseException as exc:
+                if isinstance(exc, KeyboardInterrupt):
+                    folder.head["signal"] = stop.name or "SIGINT"
+                status = "interrupted" if isinstance(exc, KeyboardInterrupt) else f"failed: {exc}"
+                folder.finish(world, status, time.perf_counter() - start)
+                raise
+    if sim.stopped:
+        folder.head["signal"] = stop.name
+    summ = folder.finish(world, "interrupted" if sim.stopped else "completed", time.perf_counter() - start)
+    if sim.stopped:
+        return stop.exit_code
+    if not args.quiet and summ.get("ticks"):
         print(
             f"{world.name}: {summ['simulated_s']:.0f} s simulated in {summ['wall_s']:.1f} s "
             f"({summ['real_time_factor']:.1f}x real time); walked {summ['distance_m']:.2f} m, "
@@ -61,24 +99,99 @@ def main_job(args: argparse.Namespace, sets: Sequence[tuple[str, Any]] = ()) -> 
     return 0
 
 
+class RunFolder:
+    """The files of one run of the main job in its folder."""
+
+    def __init__(self, out: Path, world: str, args: argparse.Namespace):
+        self.out, self.recording = out, out / RECORDING
+        self.head: dict[str, Any] = {
+            "world": world,
+            "seed": args.seed,
+            "command": getattr(args, "argv", None) or sys.argv,
+        }
+
+    def start(self, ticks: int, dt: float) -> None:
+        """Remove the previous run's files and say ``running``."""
+        for name in (RECORDING, SUMMARY, *FIGURES):
+            (self.out / name).unlink(missing_ok=True)
+        shutil.rmtree(self.out / f"{RECORDING}.partial", ignore_errors=True)
+        self.head["started"] = datetime.now(UTC).isoformat(timespec="seconds")
+        self.head["ticks_planned"] = ticks
+        self.head["seconds_planned"] = ticks * dt
+        self._write({"status": "running", **self.head})
+
+    def finish(self, world, status: str, wall: float) -> dict[str, Any]:
+        """The summary (with ``status``) and the figures of what reached the disk."""
+        try:
+            rec = Recording.load(self.recording)
+        except Exception:  # nothing reached the disk (a disk full at once, an error at tick 0)
+            rec = None
+        try:
+            summ = write_summary(self.out, rec, world, self.head, status, wall)
+        except OSError as exc:  # the disk is full: the error that stopped the run says so
+            print(f"could not finish the run folder {self.out}: {exc}", file=sys.stderr)
+            return {"status": status}
+        if status != "completed":
+            print(
+                f"run {status.split(':')[0]} at {summ['simulated_s']:.1f} s simulated "
+                f"({summ['ticks']} ticks); kept what was recorded in {self.out}",
+                file=sys.stderr,
+            )
+        return summ
+
+    def _write(self, summ: dict[str, Any]) -> None:
+        write_atomic(self.out / SUMMARY, json_text(summ))
+
+
 def write_run(
     out: Path, rec: Recording, world, args: argparse.Namespace, status: str, wall: float
 ) -> dict[str, Any]:
-    """The run folder of ``rec``: the recording, its summary (with ``status``, the world, the
-    seed, the wall time) and the three figures; returns the summary."""
+    """The run folder of an in-memory recording ``rec``: the recording, its summary (with
+    ``status``, the world, the seed, the wall time) and the three figures; returns the summary."""
     out.mkdir(parents=True, exist_ok=True)
-    rec.save(out / "recording.npz")
-    summ = {
-        "status": status,
-        "world": world.name,
-        "seed": args.seed,
+    rec.save(out / RECORDING)
+    return write_summary(out, rec, world, {"world": world.name, "seed": args.seed}, status, wall)
+
+
+def write_summary(
+    out: Path, rec: Recording | None, world, head: dict[str, Any], status: str, wall: float
+) -> dict[str, Any]:
+    """``summary.json`` (``status``, ``head``, the metrics of ``rec``) and the figures of ``rec``;
+    a recording of no ticks (or None) has a summary without metrics and no figures."""
+    summ: dict[str, Any] = {"status": status, **head}
+    if rec is None or not rec.ticks:
+        summ |= {"ticks": 0, "simulated_s": 0.0, "wall_s": wall}
+        write_atomic(out / SUMMARY, json_text(summ))
+        return summ
+    summ |= {
         **summary(rec),
         "wall_s": wall,
         "real_time_factor": rec.ticks * rec.dt / wall if wall > 0 else None,
         "recording": sorted(rec),
     }
-    write_atomic(out / "summary.json", json.dumps(summ, indent=2) + "\n")
-    plot_trajectory(rec, world, out / "trajectory.png")
-    plot_period(rec, out / "period.png")
-    plot_footfall(rec, out / "footfall.png")
+    write_atomic(out / SUMMARY, json_text(summ))
+    plot_trajectory(rec, world, out / FIGURES[0])
+    plot_period(rec, out / FIGURES[1])
+    plot_footfall(rec, out / FIGURES[2])
     return summ
+
+
+def json_text(data: dict[str, Any]) -> str:
+    """``data`` as strict JSON: a non-finite number becomes null, and the keys that held one are
+    listed under ``"non_finite"`` (a reader can tell 'no value' from 'not a number')."""
+    bad: list[str] = []
+
+    def clean(v: Any, key: str) -> Any:
+        if isinstance(v, float) and not math.isfinite(v):
+            bad.append(key)
+            return None
+        if isinstance(v, dict):
+            return {k: clean(x, f"{key}.{k}" if key else str(k)) for k, x in v.items()}
+        if isinstance(v, list | tuple):
+            return [clean(x, f"{key}[{i}]") for i, x in enumerate(v)]
+        return v
+
+    out = clean(data, "")
+    if bad:
+        out["non_finite"] = bad
+    return json.dumps(out, indent=2, allow_nan=False) + "\n"

@@ -1,0 +1,3 @@
+name: broken
+terrain:
+  segments: [{kind: flat, length: 2.0}

@@ -1,0 +1,2 @@
+- flat
+- rough

@@ -1,0 +1,3 @@
+name: typo
+terrian:
+  segments: [{kind: flat, length: 2.0}]
