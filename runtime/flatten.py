@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import difflib
 import math
+import re
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
@@ -16,6 +17,7 @@ import numpy as np
 
 from .block import MAX_PORTS, Block, Port, check_size, shown
 from .errors import CpgflowError, ErrorList, GraphError, Location, ParameterError
+from .fileformat import REF_PATTERN
 from .nodes import ALL, Node, parse_ref
 
 if TYPE_CHECKING:
@@ -115,10 +117,8 @@ class _Scope:
         return self.prefix + name
 
     def resolve(self, ref: str, where: Location | None) -> Source:
-        try:
-            head, port = parse_ref(ref)
-        except GraphError as exc:
-            raise GraphError(exc.message, where) from None
+        _check_ref(ref, where)
+        head, port = parse_ref(ref)
         if "." in head:
             return self.resolve_dotted(ref, where)
         if head == "inputs":
@@ -162,12 +162,24 @@ class _Scope:
         return Source("block", fb.name, port)
 
     def resolve_dotted(self, ref: str, where: Location | None) -> Source:
+        _check_ref(ref, where)
         head, _, rest = ref.partition(".")
         if head in self.subscopes and "." in rest:
             return self.subscopes[head].resolve_dotted(rest, where)
         if head in self.graph.nodes and not self.graph.nodes[head].is_subgraph and "." in rest:
             raise GraphError(f"'{ref}': '{head}' is a block, not a subgraph", where)
+        if "." in rest:
+            close = difflib.get_close_matches(head, list(self.subscopes), n=1)
+            hint = f" — did you mean '{close[0]}'?" if close else ""
+            raise GraphError(f"'{ref}': no subgraph named '{head}'{hint}", where)
         return self.resolve(ref, where)
+
+
+def _check_ref(ref: Any, where: Location | None) -> None:
+    if not isinstance(ref, str) or not re.match(REF_PATTERN, ref):
+        raise GraphError(
+            f"{shown(ref)} is not a 'block.port' reference (or 'inputs.NAME', 'sub.port')", where
+        )
 
 
 class _Unbound(Exception):
