@@ -15,10 +15,13 @@ mapping itself overrides the merged one; a key given twice in the mapping itself
 from __future__ import annotations
 
 import os
+import re
 import stat
 from typing import Any
 
 import yaml
+import yaml.parser
+import yaml.scanner
 from yaml.composer import Composer
 from yaml.constructor import SafeConstructor
 from yaml.reader import Reader
@@ -381,6 +384,11 @@ def load_yaml(text: str, file: str) -> tuple[Any, Positions]:
         if problem == "exceeded maximum nesting depth":  # libyaml's own limit (1,000) came first
             problem = f"nested more than {MAX_DEPTH} levels deep (the limit, yamlio.MAX_DEPTH)"
             raise GraphError(problem, where) from None
+        if isinstance(exc, (yaml.scanner.ScannerError, yaml.parser.ParserError)):
+            exc = _python_error(text) or exc
+            mark = exc.problem_mark or exc.context_mark
+            where = Location(file, mark.line + 1, mark.column + 1) if mark else Location(file)
+            problem = exc.problem or exc.context
         if mark is not None and "tab" not in problem and _char_at(text, mark.line, mark.column) == "\t":
             problem += " (a tab: YAML indents with spaces)"
         raise GraphError(f"invalid YAML: {problem}", where) from None
@@ -388,6 +396,38 @@ def load_yaml(text: str, file: str) -> tuple[Any, Positions]:
         raise GraphError(f"invalid YAML: {exc}", Location(file)) from None
     finally:
         loader.dispose()
+
+
+#: the largest text, and its deepest flow nesting, whose syntax error PyYAML's own parser
+#: re-reads for its clearer message
+_REREAD_CHARS = 2**18
+_REREAD_DEPTH = 16
+_BRACKETS = re.compile(r"[\[\]{}]")
+
+
+def _flow_depth(text: str) -> int:
+    """The deepest nesting of ``[`` and ``{`` (quotes ignored: an upper bound is enough)."""
+    depth = deepest = 0
+    for m in _BRACKETS.finditer(text):
+        depth = depth + 1 if m.group() in "[{" else max(depth - 1, 0)
+        deepest = max(deepest, depth)
+    return deepest
+
+
+def _python_error(text: str) -> yaml.MarkedYAMLError | None:
+    """PyYAML's own account of a syntax error libyaml found ("expected ',' or '}', but got ':'"
+    says more than libyaml's "did not find expected ',' or '}'"). Events only: the parser is a
+    state machine, no recursion; skipped for large texts, where it would be slow."""
+    if len(text) > _REREAD_CHARS or _flow_depth(text) > _REREAD_DEPTH:
+        return None  # PyYAML's scanner costs (flow depth x tokens): only small, flat texts
+    try:
+        for _ in yaml.parse(text.removeprefix("\ufeff"), Loader=yaml.SafeLoader):
+            pass
+    except yaml.MarkedYAMLError as exc:
+        return exc
+    except yaml.YAMLError:
+        return None
+    return None
 
 
 def _char_at(text: str, line: int, column: int) -> str:

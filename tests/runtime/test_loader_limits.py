@@ -468,3 +468,13 @@ def test_set_param_names_the_block_not_only_its_type():
         ParameterError, match=r"^no block named 'gian' in graph '<string>' — did you mean 'gain'\?$"
     ):
         g.set_param("gian.k", 1)
+
+
+def test_a_syntax_error_has_pyyaml_words_and_a_deep_one_is_still_quick(tmp_path):
+    assert error_of("blocks: {a: {type: Constant}: 1}\n", tmp_path) == (
+        "g.yaml:1:29: invalid YAML: expected ',' or '}', but got ':'"
+    )
+    t0 = time.perf_counter()
+    message = error_of("blocks: " + "[" * 60 + "a, " * 50_000 + "}\n", tmp_path)
+    assert time.perf_counter() - t0 < 1
+    assert message.startswith("g.yaml:1:150069: invalid YAML:")
