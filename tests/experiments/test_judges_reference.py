@@ -111,3 +111,11 @@ def test_upside_down_requires_the_posture_held_exactly():
         "posture error while upside-down"
     ]
     assert _verdicts(run)["seconds upside-down"]  # 12 s held, 8 s needed
+
+
+def test_default_share_counts_only_after_settling():
+    """p = 5 for the first 10 s (the settling time), 9 after: 30 of 30 s count, the verdict passes;
+    over all 40 s it would be 75 %."""
+    p = np.full(int(round(40.0 / DT)), 9)
+    p[: int(round(10.0 / DT))] = 5
+    assert _verdicts(made_up_run("default", **{PERIOD: p}))["share of p = 9 after settling"]
