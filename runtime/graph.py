@@ -130,7 +130,7 @@ class Graph:
         if name in self.nodes:
             raise GraphError(f"duplicate block name '{name}'")
         type_name, params = _type_and_params(block, params)
-        if rate is not None and (not isinstance(rate, int) or rate < 1):
+        if rate is not None and (isinstance(rate, bool) or not isinstance(rate, int) or rate < 1):
             raise GraphError(f"block '{name}': rate must be an int >= 1, got {rate!r}")
         node = Node(name, type_name, params, dict(inputs or {}), rate, doc, cls=_class_of(block))
         node.block_class().validate_params(node.params)

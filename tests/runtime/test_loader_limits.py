@@ -478,3 +478,8 @@ def test_a_syntax_error_has_pyyaml_words_and_a_deep_one_is_still_quick(tmp_path)
     message = error_of("blocks: " + "[" * 60 + "a, " * 50_000 + "}\n", tmp_path)
     assert time.perf_counter() - t0 < 1
     assert message.startswith("g.yaml:1:150069: invalid YAML:")
+
+
+def test_a_bool_rate_in_code_is_refused_as_in_a_file():
+    with pytest.raises(GraphError, match=r"^block 'd': rate must be an int >= 1, got True$"):
+        Graph().add("d", "Constant", rate=True)
