@@ -70,7 +70,7 @@ class Graph:
         try:
             spec = GraphSpec.model_validate(data)
         except ValidationError as exc:
-            raise _spec_error(exc, pos) from None
+            raise _spec_error(exc, pos, data) from None
         if not spec.blocks and spec.extends is None:
             where = pos.at(("blocks",), key=True) if "blocks" in data else pos.at(())
             raise GraphError("the graph has no blocks: list them under 'blocks:'", where)
@@ -523,14 +523,29 @@ def _load_graph_file(file: str, including: Path, where: Location | None, stack: 
     )
 
 
-def _spec_error(exc: ValidationError, pos: Positions) -> GraphError:
+def _document_path(loc: tuple, data: Any) -> tuple:
+    """A pydantic error location as a path into the document: pydantic puts union and model tags
+    ('InputSpec', 'none', '[key]') among the keys; a key the document really has is kept, even
+    one named 'none'."""
+    path, node = [], data
+    for part in loc:
+        if isinstance(node, dict) and part in node:
+            node = node[part]
+        elif isinstance(node, list) and isinstance(part, int) and 0 <= part < len(node):
+            node = node[part]
+        elif part != "[key]" or not path:
+            continue
+        path.append(part)
+    return tuple(path)
+
+
+def _spec_error(exc: ValidationError, pos: Positions, data: Any) -> GraphError:
     from .errors import ErrorList
 
     errors = []
     for err in exc.errors():
         loc = tuple(err["loc"])
-        # pydantic appends union/model tags to locations; keep the document path only
-        path = tuple(p for p in loc if not (isinstance(p, str) and p in ("InputSpec", "none")))
+        path = _document_path(loc, data) or loc[-1:]
         what = ".".join(str(p) for p in path) or "graph"
         if err["type"] == "extra_forbidden":
             errors.append(

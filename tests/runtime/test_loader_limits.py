@@ -483,3 +483,10 @@ def test_a_syntax_error_has_pyyaml_words_and_a_deep_one_is_still_quick(tmp_path)
 def test_a_bool_rate_in_code_is_refused_as_in_a_file():
     with pytest.raises(GraphError, match=r"^block 'd': rate must be an int >= 1, got True$"):
         Graph().add("d", "Constant", rate=True)
+
+
+@pytest.mark.parametrize("key", ["none", "InputSpec"])
+def test_a_field_named_like_a_pydantic_tag_is_reported_as_unknown(tmp_path, key):
+    assert error_of(f"{key}: 1\n{GOOD}", tmp_path) == f"g.yaml:1:1: unknown field '{key}' in graph"
+    text = f"inputs:\n  x: {{{key}: 1}}\n{GOOD}"
+    assert error_of(text, tmp_path) == f"g.yaml:2:7: unknown field '{key}' in inputs.x"
