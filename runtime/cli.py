@@ -71,8 +71,11 @@ def _no_cwd_on_path() -> None:
 
 
 def _print_error(exc: CpgflowError) -> None:
+    """The error, then its notes (what a stopped run kept, ...)."""
     text = str(exc)
     print(text if exc.where or ":" in text.split(" ", 1)[0] else f"error: {text}", file=sys.stderr)
+    for note in getattr(exc, "__notes__", ()):
+        print(note, file=sys.stderr)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -96,8 +99,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         if isinstance(exc, CommandLineError) and exc.prog:
             print(f"(`{exc.prog} --help` lists the options)", file=sys.stderr)
         return EXIT_BAD_INPUT
-    except KeyboardInterrupt:
-        print("interrupted", file=sys.stderr)
+    except KeyboardInterrupt as exc:
+        print("interrupted", *getattr(exc, "__notes__", ()), sep="\n", file=sys.stderr)
         return 130
     except BrokenPipeError:
         return 0

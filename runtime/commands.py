@@ -10,6 +10,7 @@ not ignored.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import difflib
 import json
 import sys
@@ -26,7 +27,10 @@ import numpy as np
 from .cliargs import CommandLineError, non_negative_int, option_error, positive_int, seed
 from .errors import CpgflowError, Location, RunError
 from .graph import Graph
+from .interrupt import StopOnSignal
+from .recording import Recording, RecordingWriter
 from .sets import apply_sets, parse_set
+from .simulator import MemoryLimitError
 
 
 @dataclass(frozen=True)
@@ -273,33 +277,74 @@ def _run(args: argparse.Namespace) -> int:
     if args.record:
         writable_file("--record", args.record)  # a folder is no recording
         record = writable_file("--record", _npz(args.record))
-    with graph.build(batch=batch, seed=args.seed, probes=probes) as sim:
+    try:
+        return _run_graph(args, graph, probes, inputs, ticks, batch, record)
+    except MemoryLimitError as exc:  # before the first tick: the options asked for too much
+        option, value = ("--batch", batch) if exc.what == "batch" else ("--ticks", ticks)
+        raise option_error(option, value, exc.message.split(": ", 1)[-1]) from None
+
+
+def _run_graph(
+    args: argparse.Namespace,
+    graph: Graph,
+    probes: list[str] | None,
+    inputs: dict[str, np.ndarray],
+    ticks: int,
+    batch: int,
+    record: Path | None,
+) -> int:
+    with graph.build(batch=batch, seed=args.seed, probes=probes) as sim, StopOnSignal() as stop:
         start = time.perf_counter()
         try:
-            rec = sim.run(ticks, inputs=inputs, progress=False if args.quiet else "run", record=bool(record))
+            with RecordingWriter(record) if record else contextlib.nullcontext() as sink:
+                sim.run(
+                    ticks,
+                    inputs=inputs,
+                    progress=False if args.quiet else "run",
+                    record=bool(record),
+                    sink=sink,
+                    stop=stop,
+                    nonfinite="raise",
+                )
         except RunError as exc:
             if sim.t == 0 and args.input and "graph input '" in exc.message:
                 raise RunError(exc.message, Location(args.input)) from None
+            _kept(record, sim.t, exc)
             raise
-        except BaseException:
-            if record and sim.partial is not None and sim.partial.ticks:
-                path = sim.partial.save(record)
-                print(
-                    f"run stopped at tick {sim.t}; kept the {sim.partial.ticks} ticks recorded "
-                    f"so far in {path}",
-                    file=sys.stderr,
-                )
+        except BaseException as exc:
+            _kept(record, sim.t, exc)
             raise
     elapsed = time.perf_counter() - start
+    if sim.stopped:
+        print(f"{stop.name}: the run stopped at tick {sim.t} of {ticks}", file=sys.stderr)
+        _kept(record, sim.t)
+        return stop.exit_code
     per_tick = elapsed / max(ticks, 1) * 1e6
     print(
         f"ran {ticks} ticks x {batch} instance(s) of '{graph.label}' in {elapsed:.3f} s "
         f"({per_tick:.2f} us/tick)"
     )
     if record:
-        path = rec.save(record)
-        print(f"recorded {', '.join(rec) or 'nothing'} -> {path}")
+        print(f"recorded {', '.join(sorted(sim.probe_sources)) or 'nothing'} -> {record}")
     return 0
+
+
+def _kept(record: Path | None, t: int, exc: BaseException | None = None) -> None:
+    """Say what a stopped or failed run left in its recording: a note of the error ``exc`` (the
+    CLI prints it after the error), or a line on stderr."""
+    if record is None:
+        return
+    try:
+        n = Recording.load(record).ticks
+    except CpgflowError:
+        n = 0
+    if not n:
+        return
+    note = f"kept the {n} ticks recorded before tick {t} in {record}"
+    if exc is not None:
+        exc.add_note(note)
+    else:
+        print(note, file=sys.stderr)
 
 
 def _npz(path: str) -> Path:

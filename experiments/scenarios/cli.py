@@ -5,9 +5,11 @@ from __future__ import annotations
 import argparse
 import difflib
 import json
+import sys
 from pathlib import Path
 
 from cpgflow.runtime.cliargs import CommandLineError, seed
+from cpgflow.runtime.interrupt import StopOnSignal
 
 from .model import SCENARIOS
 from .plots import plot_run
@@ -62,9 +64,17 @@ def main(args: argparse.Namespace) -> int:
     sets = parse_set(args.set)
     apply_sets(Graph.load(GRAPH), sets)  # a bad --set is the command line's error, before any physics
     npz = args.out / f"{stem}.npz" if args.recording else None
-    run = run_scenario(args.name, args.seed, sets, progress=not args.quiet, keep_partial=npz, gui=args.gui)
-    if npz is not None:
-        run.rec.save(npz)
+    with StopOnSignal() as stop:
+        run = run_scenario(
+            args.name, args.seed, sets, progress=not args.quiet, keep_partial=npz, gui=args.gui, stop=stop
+        )
+    if stop():  # no verdict on part of a scenario
+        kept = f"; its recording is kept in {npz}" if npz is not None else ""
+        print(
+            f"{stop.name}: scenario {args.name} stopped at {run.rec.ticks * run.dt:.1f} s{kept}",
+            file=sys.stderr,
+        )
+        return stop.exit_code
     v = verdict(run)
     write_atomic(args.out / f"{stem}.json", json.dumps(v, indent=2) + "\n")
     plot_run(run, args.out / f"{stem}.png", v)

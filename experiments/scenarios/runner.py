@@ -2,14 +2,16 @@
 
 from __future__ import annotations
 
+import contextlib
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from cpgflow.runtime import Recording
+from cpgflow.runtime.recording import RecordingWriter
 
 from ..closed_loop import GRAPH, closed_loop_graph, param_value, ticks_for, world_of
 from . import paths
@@ -26,38 +28,36 @@ def run_scenario(
     keep_partial: Path | None = None,
     gui: bool = False,
     graph: str | Path = GRAPH,
+    stop: Callable[[], Any] | None = None,
 ) -> Run:
     """Run scenario ``name`` in the closed loop ``graph`` (a variant of the shipped one: every
     path of :mod:`.paths` must resolve in it, else a GraphError before any physics runs).
-    ``keep_partial``: if the run fails or is interrupted, what it recorded so far is saved there
-    (``.npz``) before the error propagates. ``gui``: watch it in the pybullet window."""
+    ``keep_partial``: the recording is written there (``.npz``) while the run goes, so a run
+    that fails, is interrupted or killed keeps a loadable prefix (``Recording.load``).
+    ``stop()`` polled between chunks ends the run early, with what it ran. ``gui``: watch it in
+    the pybullet window."""
     sc = get(name)
     g = closed_loop_graph(world=sc.world, seed=seed, sets=sets, gui=gui, path=graph)
     paths.check(g)
     # the posture is given as TC, CTr, FTi for every leg, or as all 18 commands
     posture = np.resize(np.asarray(param_value(g, paths.POSTURE), dtype=float), 18)
     parts, t = [], 0
-    with g.build(seed=seed, probes=paths.EXTRA_PROBES) as sim:
+    writer = RecordingWriter(keep_partial) if keep_partial is not None else contextlib.nullcontext()
+    with g.build(seed=seed, probes=paths.EXTRA_PROBES) as sim, writer as sink:
         start = time.perf_counter()
         robot = sim.resource(paths.ROBOT)[0]
         watch = ObstacleWatch(robot) if sc.watch_obstacles else None
         ticks = ticks_for(sim.dt, sc.seconds)
         cuts = sorted({min(ticks, ticks_for(sim.dt, e.time)) for e in sc.events} | {ticks})
         events = {ticks_for(sim.dt, e.time): e for e in sc.events}
-        try:
-            for cut in cuts:
-                if t in events:
-                    events[t].action(robot)
-                if cut > t:
-                    parts.append(sim.run(cut - t, progress=name if progress else False))
-                    t = cut
-        except BaseException:
-            if keep_partial is not None:
-                if sim.partial is not None and sim.partial.ticks:
-                    parts.append(sim.partial)
-                if parts:
-                    Recording.concat(parts).save(keep_partial)
-            raise
+        for cut in cuts:
+            if t in events:
+                events[t].action(robot)
+            if cut > t:
+                parts.append(sim.run(cut - t, progress=name if progress else False, sink=sink, stop=stop))
+                t = sim.t
+                if sim.stopped:
+                    break
     rec = Recording.concat(parts)
     run = Run(sc, seed, rec, world_of(g), posture=posture, wall_s=time.perf_counter() - start)
     if watch is not None:
