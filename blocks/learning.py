@@ -233,7 +233,9 @@ def load_weights(path: str | Path) -> dict[str, float]:
     data, pos = load_yaml(text, str(path))
     weights = data.get("weights") if isinstance(data, dict) else None
     if not isinstance(weights, dict):
-        raise ParameterError(f"weight file '{path}' must hold 'weights: {{sensor: number, ...}}'", pos.at(()))
+        raise ParameterError(
+            f"weight file '{path}' must hold 'weights: {{sensor: number, ...}}'", pos.at(("weights",))
+        )
     for name, v in weights.items():
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
             raise ParameterError(

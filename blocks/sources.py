@@ -112,6 +112,7 @@ def _samples(data: Any) -> np.ndarray:
     if arr.dtype.kind not in "iuf":
         what = {"b": "bools", "U": "strings", "S": "strings"}.get(arr.dtype.kind, arr.dtype.name)
         first = next(iter(arr.flat), None)
+        first = first.item() if isinstance(first, np.generic) else first
         raise param_error(
             f"Replay parameter 'data': samples must be numbers, got {what} (first: {shown(first)})", "data"
         )
@@ -126,8 +127,11 @@ def _recorded(path: Path, key: str) -> np.ndarray:
         z = np.load(path, allow_pickle=False)
     except OSError as exc:
         raise param_error(f"Replay: cannot read '{path}': {exc.strerror or exc}", "file") from None
-    except (ValueError, EOFError, zipfile.BadZipFile) as exc:
-        raise param_error(f"Replay: '{path}' is not a .npz recording ({exc})", "file") from None
+    except (ValueError, EOFError, zipfile.BadZipFile):
+        # numpy's own words would suggest unpickling the file: not for a file one was sent
+        raise param_error(
+            f"Replay: '{path}' is not a .npz recording (a zip archive of .npy arrays)", "file"
+        ) from None
     if not isinstance(z, np.lib.npyio.NpzFile):
         raise param_error(
             f"Replay: '{path}' is a single .npy array, not a .npz recording of named arrays", "file"

@@ -393,8 +393,9 @@ def format_validation(
             continue
         got = given.get(str(err["loc"][0]), None) if err["loc"] else None
         msg = err["msg"].removeprefix("Value error, ")
-        given_text = f" (got {shown(got)})" if got is not None else ""
-        lines.append(f"{type_name} parameter '{loc}': {msg}{given_text}")
+        given_text = f" (got {shown(got)})" if got is not None and shown(got) not in msg else ""
+        what = f"parameter '{loc}'" if err["loc"] else "parameters"  # a check of several at once
+        lines.append(f"{type_name} {what}: {msg}{given_text}")
     return "; ".join(lines)
 
 

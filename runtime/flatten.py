@@ -133,6 +133,8 @@ class _Scope:
             bound = self.bindings.get(port)
             if bound is None:
                 raise _Unbound(port)
+            if bound is _REPORTED:
+                raise _Skip()
             return bound
         if head not in self.graph.nodes:
             close = difflib.get_close_matches(head, list(self.graph.nodes), n=1)
@@ -180,6 +182,10 @@ def _check_ref(ref: Any, where: Location | None) -> None:
         raise GraphError(
             f"{shown(ref)} is not a 'block.port' reference (or 'inputs.NAME', 'sub.port')", where
         )
+
+
+#: the binding of a subgraph input whose problem (a bad default) is already reported
+_REPORTED = Source("const", value="already reported")
 
 
 class _Unbound(Exception):
@@ -496,6 +502,7 @@ def _wire(scope: _Scope, errors: list) -> None:
                     why = _bad_default(Port(iname, dtype, shape, default=spec.default))
                     if why:
                         errors.append(GraphError(f"input '{iname}': {why}", _default_at(sub, iname)))
+                        bindings[iname] = _REPORTED  # its readers are not "undriven" as well
                         continue
                     bindings[iname] = Source("const", value=spec.default)
                     sub.bound_at[iname] = _default_at(sub, iname)

@@ -1,0 +1,3 @@
+blocks:
+  a: {type: Gain, inputs: {u: b.y}}
+  b: {type: Gain, inputs: {u: a.y}}

@@ -1,0 +1,9 @@
+name: boundary
+inputs:
+  x: {}
+outputs:
+  y: gain.y
+blocks:
+  gain:
+    type: Gain
+    inputs: {u: inputs.x}

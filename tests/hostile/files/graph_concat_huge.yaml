@@ -1,0 +1,4 @@
+blocks:
+  c:
+    type: Concat
+    params: {sizes: [100000000, 1]}

@@ -1,0 +1,4 @@
+blocks:
+  c:
+    type: Constant
+    params: {shape: [1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1]}

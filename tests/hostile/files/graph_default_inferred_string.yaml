@@ -1,0 +1,4 @@
+inputs:
+  level: {default: high}
+blocks:
+  g: {type: Gain, inputs: {u: inputs.level}}

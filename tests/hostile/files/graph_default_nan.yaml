@@ -1,0 +1,5 @@
+inputs:
+  level:
+    default: .nan
+blocks:
+  g: {type: Gain, inputs: {u: inputs.level}}

@@ -1,0 +1,7 @@
+name: with_default
+inputs:
+  x: {default: high}
+blocks:
+  gain:
+    type: Gain
+    inputs: {u: inputs.x}

@@ -1,0 +1,4 @@
+blocks:
+  d:
+    type: DelayLine
+    params: {tau: 1000000000}

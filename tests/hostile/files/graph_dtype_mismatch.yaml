@@ -1,0 +1,5 @@
+blocks:
+  sel: {type: PeriodSelector}
+  g:
+    type: Gain
+    inputs: {u: sel.p}

@@ -1,0 +1,4 @@
+blocks:
+  sel:
+    type: PeriodSelector
+    params: {force: true}

@@ -1,0 +1,4 @@
+blocks:
+  src: {type: Constant}
+outputs:
+  y: src

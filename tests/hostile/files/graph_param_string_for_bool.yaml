@@ -1,0 +1,6 @@
+blocks:
+  src: {type: Constant}
+  det:
+    type: ThresholdDetector
+    params: {as_bool: "yes"}
+    inputs: {x: src.y}

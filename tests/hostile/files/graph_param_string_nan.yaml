@@ -1,0 +1,3 @@
+blocks:
+  src: {type: Constant}
+  gain: {type: Gain, params: {k: "nan"}, inputs: {u: src.y}}

@@ -1,0 +1,4 @@
+blocks:
+  c:
+    type: Constant
+    params: {zzz: 1}

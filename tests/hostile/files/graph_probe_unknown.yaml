@@ -1,0 +1,3 @@
+blocks:
+  src: {type: Constant}
+probes: [src.y, nosuch.y]

@@ -1,0 +1,2 @@
+blocks:
+  s: {type: Product, params: {n: 0}}

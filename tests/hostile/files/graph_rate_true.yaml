@@ -1,0 +1,2 @@
+blocks:
+  g: {type: Constant, rate: true}

@@ -1,0 +1,4 @@
+blocks:
+  r:
+    type: Replay
+    params: {data: [1, 2], file: x.npz, key: a.y}

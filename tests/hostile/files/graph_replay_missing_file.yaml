@@ -1,0 +1,4 @@
+blocks:
+  r:
+    type: Replay
+    params: {file: graph_no_such_recording.npz, key: a.y}

@@ -1,0 +1,4 @@
+blocks:
+  r:
+    type: Replay
+    params: {file: graph_replay_single_data.npy, key: a.y}

@@ -1,0 +1,5 @@
+blocks:
+  r:
+    type: Replay
+    params:
+      data: [a, b]

@@ -1,0 +1,5 @@
+blocks:
+  sel:
+    type: PeriodSelector
+    params:
+      thresholds: {light: .nan}

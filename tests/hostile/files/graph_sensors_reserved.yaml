@@ -1,0 +1,4 @@
+blocks:
+  lrn:
+    type: LearningNeuron
+    params: {sensors: [IM, e]}

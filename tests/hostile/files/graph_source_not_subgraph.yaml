@@ -1,0 +1,5 @@
+blocks:
+  src: {type: Constant}
+  g:
+    type: Gain
+    inputs: {u: src.y.z}

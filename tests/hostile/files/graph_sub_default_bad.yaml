@@ -1,0 +1,3 @@
+blocks:
+  sub:
+    graph: graph_default_sub.yaml

@@ -1,0 +1,6 @@
+blocks:
+  src: {type: Constant}
+  sub:
+    graph: graph_boundary_sub.yaml
+    params: {gain.k: .nan}
+    inputs: {x: src.y}

@@ -1,0 +1,2 @@
+blocks:
+  s: {type: Sum, params: {n: 1000000000}}

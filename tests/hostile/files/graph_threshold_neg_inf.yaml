@@ -1,0 +1,6 @@
+blocks:
+  src: {type: Constant}
+  det:
+    type: ThresholdDetector
+    params: {threshold: -.inf}
+    inputs: {x: src.y}

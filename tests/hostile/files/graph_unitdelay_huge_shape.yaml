@@ -1,0 +1,4 @@
+blocks:
+  d:
+    type: UnitDelay
+    params: {shape: [65536, 65536]}

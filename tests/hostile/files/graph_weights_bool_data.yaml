@@ -1,0 +1,1 @@
+weights: {IM: true, GR: 0.5}

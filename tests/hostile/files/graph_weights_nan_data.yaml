@@ -1,0 +1,3 @@
+weights:
+  IM: 0.1
+  GR: .nan
