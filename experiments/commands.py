@@ -20,7 +20,7 @@ def _args_experiment(sp: argparse.ArgumentParser) -> None:
     from .registry import load_all
 
     esub = sp.add_subparsers(dest="experiment", required=True)
-    for name, exp in load_all().items():
+    for name, exp in sorted(load_all().items()):
         ep = esub.add_parser(name, help=exp.help)
         ep.add_argument("--out", type=Path, default=Path("runs") / name, help="output folder")
         ep.add_argument("--quiet", "-q", action="store_true", help="no progress bar")

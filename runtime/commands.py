@@ -13,6 +13,7 @@ import argparse
 import contextlib
 import difflib
 import json
+import shutil
 import sys
 import tempfile
 import time
@@ -28,7 +29,7 @@ from .cliargs import CommandLineError, non_negative_int, option_error, positive_
 from .errors import CpgflowError, Location, RunError
 from .graph import Graph
 from .interrupt import StopOnSignal
-from .recording import Recording, RecordingWriter
+from .recording import Recording, RecordingWriter, partial_folder
 from .sets import apply_sets, parse_set
 from .simulator import MemoryLimitError
 
@@ -206,6 +207,13 @@ def _args_run(p: argparse.ArgumentParser) -> None:
     p.add_argument("--input", help=".npz with one array per graph input, shape (ticks, [batch,] ...)")
     p.add_argument("--batch", type=positive_int, help="independent instances to run at once (default 1)")
     p.add_argument("--seed", type=seed, default=0, help="random seed, 0 to 4294967295 (default 0)")
+    p.add_argument(
+        "--nonfinite",
+        choices=("raise", "warn", "ignore"),
+        default="raise",
+        help="a NaN or inf in a block's state or output: stop with an error naming it (raise, the "
+        "default), warn once and run on, or do not check",
+    )
     add_set(p)
     add_allow_import(p)
     add_quiet(p)
@@ -280,6 +288,9 @@ def _run(args: argparse.Namespace) -> int:
     try:
         return _run_graph(args, graph, probes, inputs, ticks, batch, record)
     except MemoryLimitError as exc:  # before the first tick: the options asked for too much
+        if record is not None:  # the writer was opened: leave nothing of a run that never ran
+            record.unlink(missing_ok=True)
+            shutil.rmtree(partial_folder(record), ignore_errors=True)
         option, value = ("--batch", batch) if exc.what == "batch" else ("--ticks", ticks)
         raise option_error(option, value, exc.message.split(": ", 1)[-1]) from None
 
@@ -304,7 +315,7 @@ def _run_graph(
                     record=bool(record),
                     sink=sink,
                     stop=stop,
-                    nonfinite="raise",
+                    nonfinite=args.nonfinite,
                 )
         except RunError as exc:
             if sim.t == 0 and args.input and "graph input '" in exc.message:

@@ -77,7 +77,7 @@ def main_job(args: argparse.Namespace, sets: Sequence[tuple[str, Any]] = ()) -> 
                         progress=False if args.quiet else f"{world.name}",
                         sink=writer,
                         stop=stop,
-                        nonfinite="raise",
+                        nonfinite=getattr(args, "nonfinite", "raise"),
                     )
             except BaseException as exc:
                 if isinstance(exc, KeyboardInterrupt):

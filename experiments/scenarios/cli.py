@@ -59,10 +59,10 @@ def main(args: argparse.Namespace) -> int:
         close = difflib.get_close_matches(args.name, list(SCENARIOS), n=1)
         hint = f" — did you mean '{close[0]}'?" if close else f" (scenarios: {', '.join(SCENARIOS)})"
         raise CommandLineError(f"scenario {args.name}: no such scenario{hint}")
-    writable_folder("--out", args.out)  # before the run: a bad --out fails at once
-    stem = f"{args.name}" if args.seed == 0 else f"{args.name}_seed{args.seed}"
     sets = parse_set(args.set)
     apply_sets(Graph.load(GRAPH), sets)  # a bad --set is the command line's error, before any physics
+    writable_folder("--out", args.out)  # before the run: a bad --out fails at once
+    stem = f"{args.name}" if args.seed == 0 else f"{args.name}_seed{args.seed}"
     npz = args.out / f"{stem}.npz" if args.recording else None
     with StopOnSignal() as stop:
         run = run_scenario(

@@ -1,4 +1,4 @@
-# A graph whose output overflows to inf on its first tick: `cpgflow run` must stop and name it.
+# A graph whose state overflows to inf on its first tick: `cpgflow run` must stop and name it.
 name: overflow
 blocks:
   big:
@@ -8,5 +8,8 @@ blocks:
     type: Gain
     params: {k: 10.0}
     inputs: {u: big.y}
+  delay:
+    type: UnitDelay
+    inputs: {u: gain.y}
 outputs:
-  y: gain.y
+  y: delay.y
