@@ -83,7 +83,7 @@ def main_job(args: argparse.Namespace, sets: Sequence[tuple[str, Any]] = ()) -> 
                 if isinstance(exc, KeyboardInterrupt):
                     folder.head["signal"] = stop.name or "SIGINT"
                 status = "interrupted" if isinstance(exc, KeyboardInterrupt) else f"failed: {exc}"
-                folder.finish(world, status, time.perf_counter() - start)
+                folder.finish(world, status, time.perf_counter() - start, exc)
                 raise
     if sim.stopped:
         folder.head["signal"] = stop.name
@@ -120,23 +120,27 @@ class RunFolder:
         self.head["seconds_planned"] = ticks * dt
         self._write({"status": "running", **self.head})
 
-    def finish(self, world, status: str, wall: float) -> dict[str, Any]:
-        """The summary (with ``status``) and the figures of what reached the disk."""
+    def finish(self, world, status: str, wall: float, exc: BaseException | None = None) -> dict[str, Any]:
+        """The summary (with ``status``) and the figures of what reached the disk; what was kept
+        is said on stderr (as a note of ``exc``, printed after the error that stopped the run)."""
         try:
             rec = Recording.load(self.recording)
         except Exception:  # nothing reached the disk (a disk full at once, an error at tick 0)
             rec = None
         try:
             summ = write_summary(self.out, rec, world, self.head, status, wall)
-        except OSError as exc:  # the disk is full: the error that stopped the run says so
-            print(f"could not finish the run folder {self.out}: {exc}", file=sys.stderr)
-            return {"status": status}
-        if status != "completed":
-            print(
+        except OSError as err:  # the disk is full: the error that stopped the run says so
+            summ, kept = {"status": status}, f"could not finish the run folder {self.out}: {err}"
+        else:
+            kept = (
                 f"run {status.split(':')[0]} at {summ['simulated_s']:.1f} s simulated "
-                f"({summ['ticks']} ticks); kept what was recorded in {self.out}",
-                file=sys.stderr,
+                f"({summ['ticks']} ticks); kept what was recorded in {self.out}"
             )
+        if status != "completed":
+            if exc is not None:
+                exc.add_note(kept)
+            else:
+                print(kept, file=sys.stderr)
         return summ
 
     def _write(self, summ: dict[str, Any]) -> None:
