@@ -559,7 +559,7 @@ class Simulator:
         if kind == "output":
             b, p = self._plan.checked_outputs[slot]
             return Hit("output", b, p, None, self.t + k, *where), k + 1
-        return self._state_hit(slot, self.t + k, *where), k + 1
+        return self._state_hit(slot, self.t + k + 1, *where), k + 1  # the state of the next tick
 
     def _report(self, hit: Hit, policy: str) -> None:
         err = NonFiniteError(self._describe(hit), self._where(hit), hit)
