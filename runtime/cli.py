@@ -93,7 +93,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except SystemExit as exc:  # --help, --version
         return exc.code if isinstance(exc.code, int) else 0
     except CpgflowError as exc:
-        if debug and not isinstance(exc, CommandLineError):
+        if debug and not (isinstance(exc, CommandLineError) and exc.prog):  # not argparse's own
             traceback.print_exc()
         _print_error(exc)
         if isinstance(exc, CommandLineError) and exc.prog:

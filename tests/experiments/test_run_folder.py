@@ -6,6 +6,7 @@ in pybullet; what it leaves must load, and be a bit-identical prefix of an unint
 from __future__ import annotations
 
 import json
+import math
 import os
 import resource
 import signal
@@ -17,9 +18,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from cpgflow.experiments.closed_loop.main_job import json_text
 from cpgflow.runtime import Recording
-
-pytestmark = pytest.mark.slow
 
 #: the reference run and the interrupted ones: the same command (the interrupted ones plan longer)
 REF_SECONDS, LONG_SECONDS = 30, 120
@@ -86,6 +86,7 @@ def assert_prefix(rec: Recording, ref: Recording) -> None:
         assert rec[key].tobytes() == ref[key][: rec.ticks].tobytes(), key
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
 def test_a_signal_finishes_the_chunk_and_writes_an_interrupted_run_folder(sig, reference, tmp_path):
     rng = np.random.default_rng(int(sig))
@@ -106,6 +107,7 @@ def test_a_signal_finishes_the_chunk_and_writes_an_interrupted_run_folder(sig, r
         assert_prefix(rec, reference)
 
 
+@pytest.mark.slow
 def test_sigkill_leaves_a_running_folder_and_a_loadable_prefix(reference, tmp_path):
     rng = np.random.default_rng(9)
     for k, delay in enumerate(rng.uniform(0.0, 2.0, size=2)):
@@ -132,6 +134,7 @@ def _tmpfs(path: Path, size: str) -> bool:
     return subprocess.run(["mount", "-t", "tmpfs", "-o", f"size={size}", "tmpfs", str(path)]).returncode == 0
 
 
+@pytest.mark.slow
 def test_a_full_disk_is_reported_naming_the_file_and_keeps_what_was_recorded(reference, tmp_path):
     disk = tmp_path / "disk"
     mounted = _tmpfs(disk, "96k")
@@ -158,6 +161,7 @@ def test_a_full_disk_is_reported_naming_the_file_and_keeps_what_was_recorded(ref
             subprocess.run(["umount", str(disk)])
 
 
+@pytest.mark.slow
 def test_seconds_zero_runs_no_tick(tmp_path):
     out = tmp_path / "run"
     proc = start(out, 0)
@@ -167,3 +171,14 @@ def test_seconds_zero_runs_no_tick(tmp_path):
     assert summary["status"] == "completed" and summary["ticks"] == 0 and summary["simulated_s"] == 0
     os.stat(out / "recording.npz")
     assert Recording.load(out / "recording.npz").ticks == 0
+
+
+def test_summary_json_has_no_nan_and_names_what_was_not_finite():
+    text = json_text({"distance_m": math.nan, "final_pose": {"x_m": math.inf, "y_m": 1.0}, "ok": [1.0]})
+
+    def no_constants(name):
+        raise ValueError(f"{name} is no JSON")
+
+    data = json.loads(text, parse_constant=no_constants)
+    assert data["distance_m"] is None and data["final_pose"] == {"x_m": None, "y_m": 1.0}
+    assert data["non_finite"] == ["distance_m", "final_pose.x_m"]
