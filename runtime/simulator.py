@@ -430,10 +430,12 @@ class Simulator:
             enabled=bool(progress),
             seconds_per_step=self.dt,
         )
-        done, sent = 0, 0
+        done = 0
+        self._sent = 0  # ticks of this run given to the sink
         n = chunk or FIRST_CHUNK
         ck: Any = None
         try:
+            self._send(sink, R, t0, 0)  # the keys, even for a run of 0 ticks
             while done < ticks:
                 if guard and input_hit is not None and done == input_hit.tick - t0:
                     self._report(input_hit, nonfinite)
@@ -451,14 +453,14 @@ class Simulator:
                     done += ran
                     self.t = t0 + done
                     ck = None
-                    sent = self._send(sink, R, t0, sent, done)
+                    self._send(sink, R, t0, done)
                     self._report(hit, nonfinite)
                     guard = False
                     continue
                 ck = None
                 done += m
                 self.t = t0 + done
-                sent = self._send(sink, R, t0, sent, done)
+                self._send(sink, R, t0, done)
                 bar.update(done)
                 if stop is not None and done < ticks and stop():
                     self.stopped = True
@@ -478,14 +480,12 @@ class Simulator:
             bar.close()
             if sink is not None:
                 try:
-                    self._send(sink, R, t0, sent, done)
+                    self._send(sink, R, t0, done)
                     sink.flush()
                 except OutputError:
                     pass  # the error being raised says more; the writer's prefix is kept
             raise
         bar.close()
-        if self.stopped:
-            _truncate(R, done)
         return self._recording(R, t0, 0, done)
 
     # ----- the non-finite guard -------------------------------------------------------------------
@@ -619,13 +619,14 @@ class Simulator:
             _generator(b).bit_generator.state = st
         self.t, self._S, self._H = t, [_copied(v) for v in S], [_copied(v) for v in H]
 
-    def _send(self, sink: RecordingWriter | None, R: list[Any], t0: int, sent: int, done: int) -> int:
-        """Give the sink the ticks [sent, done) of this run; the ticks sent so far."""
-        if sink is not None and done > sent:
-            sink.write(self._recording(R, t0, sent, done))
-        elif sink is not None and done == 0:
-            sink.write(self._recording(R, t0, 0, 0))  # the keys, for a run of 0 ticks
-        return done
+    def _send(self, sink: RecordingWriter | None, R: list[Any], t0: int, done: int) -> None:
+        """Give the sink the ticks of this run up to ``done`` it has not had yet (once: a
+        writer that failed to flush keeps them for its next flush)."""
+        if sink is None or (done == self._sent and done > 0):
+            return
+        rec = self._recording(R, t0, self._sent, done)  # 0 ticks: the keys, for a run of 0 ticks
+        self._sent = done
+        sink.write(rec)
 
     def _chunk_inputs(self, series: list[np.ndarray], a: int, n: int) -> list[Any]:
         """The rows [a, a + n) of each graph input, as the loop reads them."""
