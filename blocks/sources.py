@@ -157,7 +157,9 @@ def _recorded(path: Path, key: str) -> np.ndarray:
 
 
 def _finite(arr: np.ndarray, what: str, param: str) -> None:
-    bad = np.flatnonzero(~np.isfinite(arr.reshape(len(arr), -1)).all(axis=1)) if arr.size else []
+    if not arr.size:
+        return
+    bad = np.flatnonzero(~np.isfinite(arr.reshape(len(arr), -1)).all(axis=1))
     if len(bad):
         i = int(bad[0])
         value = arr[i] if arr.ndim == 1 else arr[i].flat[np.flatnonzero(~np.isfinite(arr[i]))[0]]
