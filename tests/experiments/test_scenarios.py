@@ -155,7 +155,7 @@ def test_an_unwritable_out_folder_is_an_error_before_any_simulation(argv, tmp_pa
     out = blocker / "runs"
     assert main([*argv, "--out", str(out)]) == 2
     err = capsys.readouterr().err
-    assert err.startswith("error: cannot write") and str(out) in err and "Traceback" not in err
+    assert err.startswith(f"command line: --out {out}: cannot write") and "Traceback" not in err
 
 
 @pytest.mark.slow
