@@ -155,7 +155,8 @@ def test_an_unwritable_out_folder_is_an_error_before_any_simulation(argv, tmp_pa
     out = blocker / "runs"
     assert main([*argv, "--out", str(out)]) == 2
     err = capsys.readouterr().err
-    assert err.startswith(f"command line: --out {out}: cannot write") and "Traceback" not in err
+    assert err.startswith(f"command line: --out {out}: ") and err.count("\n") == 1, err
+    assert not out.exists()  # refused before anything was simulated or written
 
 
 @pytest.mark.slow
