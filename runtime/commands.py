@@ -108,13 +108,15 @@ def writable_folder(option: str, path: str | Path) -> Path:
     p = Path(path)
     if p.exists() and not p.is_dir():
         raise option_error(option, path, "is a file, not a folder")
+    above = next((a for a in p.parents if a.exists()), None)
+    if above is not None and not above.is_dir():
+        raise option_error(option, path, f"'{above}' is a file, not a folder")
     try:
         p.mkdir(parents=True, exist_ok=True)
         with tempfile.TemporaryFile(dir=p):
             pass
     except OSError as exc:
-        where = f"'{exc.filename}': " if exc.filename and str(exc.filename) != str(p) else ""
-        raise option_error(option, path, f"cannot write {where}{exc.strerror or exc}") from None
+        raise option_error(option, path, f"cannot make or write the folder: {exc.strerror or exc}") from None
     return p
 
 

@@ -81,3 +81,9 @@
 - id: experiment-parcours-world-missing-value
   args: experiment parcours --world
   expect: 'command line: --world: expected one argument'
+- id: scenario-out-under-a-file
+  args: scenario light --out cli_stim.yaml/runs
+  expect: 'command line: --out cli_stim.yaml/runs: ''cli_stim.yaml'' is a file, not a folder'
+- id: experiment-out-under-a-file
+  args: experiment learning -q --out cli_stim.yaml/runs
+  expect: 'command line: --out cli_stim.yaml/runs: ''cli_stim.yaml'' is a file, not a folder'

@@ -90,3 +90,6 @@
 - id: run-main-gui-value
   args: run --gui=yes -q
   expect: 'command line: --gui: ignored explicit argument ''yes'''
+- id: run-main-out-under-a-file
+  args: run --out cli_stim.yaml/runs --seconds 1 -q
+  expect: 'command line: --out cli_stim.yaml/runs: ''cli_stim.yaml'' is a file, not a folder'
