@@ -94,7 +94,7 @@ class AMOSWD06(Block):
 
     class Params(BaseModel):
         world: str = Field("flat", description="a shipped world name or a world YAML file")
-        seed: int = Field(0, description="seed of the sensor noise (instance k: seed + k)")
+        seed: int = Field(0, ge=0, le=2**32 - 1, description="sensor-noise seed (instance k: seed + k)")
         noise: Noise = Field(default_factory=dict, description="Gaussian noise std per channel, in its unit")
         time_step: float = _like(Physics, "time_step")
         steps_per_tick: int = _like(Physics, "steps_per_tick")

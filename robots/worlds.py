@@ -228,7 +228,7 @@ def load_world(path: str | Path) -> World:
         kind = "a folder" if p.is_dir() else "not a regular file (a device, FIFO or socket)"
         raise WorldError(f"world file is {kind}", Location(str(path)))
     try:
-        data, pos = load_yaml_file(p)
+        data, pos = load_yaml_file(p, what="world file")
     except CpgflowError as exc:
         raise WorldError(exc.message, exc.where) from None
     if not isinstance(data, dict):

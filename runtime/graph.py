@@ -62,7 +62,9 @@ class Graph:
         return cls.from_data(data, pos, (base or Path.cwd()) / file)
 
     @classmethod
-    def from_data(cls, data: Any, pos: Positions, path: Path, _stack: tuple = ()) -> Graph:
+    def from_data(
+        cls, data: Any, pos: Positions, path: Path, _stack: tuple = (), _session: _Loading | None = None
+    ) -> Graph:
         if data is None:
             raise GraphError("the graph file has no blocks (it is empty or holds only comments)", pos.at(()))
         if not isinstance(data, dict):
@@ -75,8 +77,9 @@ class Graph:
             where = pos.at(("blocks",), key=True) if "blocks" in data else pos.at(())
             raise GraphError("the graph has no blocks: list them under 'blocks:'", where)
         stack = _stack + (path.resolve(),)
+        session = _session or _Loading()
         if spec.extends is not None:
-            g = _load_graph_file(spec.extends, path, pos.at(("extends",)), stack)
+            g = _load_graph_file(spec.extends, path, pos.at(("extends",)), stack, session)
             g.name, g.doc = spec.name or g.name, spec.doc or g.doc
             g.dt = spec.dt if spec.dt is not None else g.dt
             for i, name in enumerate(spec.remove):
@@ -109,7 +112,15 @@ class Graph:
             )
             if bspec.graph is not None:
                 node.graph_file = bspec.graph
-                node.graph = _load_graph_file(bspec.graph, path, node.where("graph"), stack)
+                try:
+                    node.graph = _load_graph_file(bspec.graph, path, node.where("graph"), stack, session)
+                except _TooManyBlocks as exc:
+                    if _session is not None:
+                        raise
+                    # reported at the include in the user's file that multiplies them
+                    raise GraphError(exc.message, node.where("graph")) from None
+            else:
+                session.count(node.where("type"))
             g.nodes[name] = node
         g.outputs.update(spec.outputs)
         g.probes += [p for p in spec.probes if p not in g.probes]
@@ -502,7 +513,40 @@ def _check_name(name: Any, where: Location | None, what: str) -> None:
         raise GraphError(f"'{name}' is reserved (sources 'inputs.NAME' name the graph's inputs)", where)
 
 
-def _load_graph_file(file: str, including: Path, where: Location | None, stack: tuple) -> Graph:
+class _TooManyBlocks(GraphError):
+    pass
+
+
+class _Loading:
+    """One top-level load: the blocks built so far through every include (bounded by
+    ``flatten.MAX_BLOCKS`` while loading, so that includes of includes cannot multiply without
+    end), and each included file parsed once."""
+
+    def __init__(self) -> None:
+        self.blocks = 0
+        self.parsed: dict[Path, tuple[Any, Positions]] = {}
+
+    def count(self, where: Location | None) -> None:
+        from .flatten import MAX_BLOCKS
+
+        self.blocks += 1
+        if self.blocks > MAX_BLOCKS:
+            raise _TooManyBlocks(
+                f"the graph and its subgraphs hold more than {MAX_BLOCKS:,} blocks "
+                f"(the limit, flatten.MAX_BLOCKS)",
+                where,
+            )
+
+    def parse(self, file: Path, where: Location | None) -> tuple[Any, Positions]:
+        key = file.resolve()
+        if key not in self.parsed:
+            self.parsed[key] = load_yaml_file(file, where=where)
+        return self.parsed[key]  # read only: from_data copies what it keeps
+
+
+def _load_graph_file(
+    file: str, including: Path, where: Location | None, stack: tuple, session: _Loading
+) -> Graph:
     """A subgraph or base graph named in ``including``: next to it, else among the shipped graphs.
 
     Only a regular file named ``*.yaml`` or ``*.yml`` is read (``graph: /proc/meminfo`` or a
@@ -516,8 +560,8 @@ def _load_graph_file(file: str, including: Path, where: Location | None, stack: 
             if cand.resolve() in stack:
                 chain = " -> ".join(p.name for p in stack + (cand.resolve(),))
                 raise GraphError(f"graph include cycle: {chain}", where)
-            data, pos = load_yaml_file(cand, where=where)
-            return Graph.from_data(data, pos, cand, stack)
+            data, pos = session.parse(cand, where)
+            return Graph.from_data(data, pos, cand, stack, session)
     raise GraphError(
         f"graph file '{file}' not found (looked in {including.parent} and the shipped graphs)", where
     )

@@ -455,7 +455,12 @@ def read_text(path: str | os.PathLike, what: str = "graph file", where: Location
         raise GraphError(f"{named} is not a regular file (a device, FIFO or socket)", here)
     try:
         with open(path, "rb") as f:
-            data = f.read(MAX_FILE_BYTES + 1)
+            # in pieces: read(MAX_FILE_BYTES + 1) would allocate the whole limit for any file
+            parts, size = [], 0
+            while size <= MAX_FILE_BYTES and (piece := f.read(1 << 16)):
+                parts.append(piece)
+                size += len(piece)
+            data = b"".join(parts)
     except OSError as exc:
         raise GraphError(f"cannot read {named}: {exc.strerror}", here) from None
     if len(data) > MAX_FILE_BYTES:
