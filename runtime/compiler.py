@@ -175,7 +175,9 @@ def _check_returns(plan: Plan) -> None:
             continue
         fb = plan.flat.blocks[name]
         try:
-            trial = copy.deepcopy(b)  # a block's update must not touch the real one
+            # a throw-away copy (its update must not touch the real block), without the generator:
+            # rebuilding a numpy Generator through pickle is most of the copy's cost
+            trial = copy.deepcopy(b, {id(b.rng): None})
             trial.rng = np.random.default_rng(0)
             init = trial.initial_state()
         except Exception:

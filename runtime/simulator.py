@@ -385,7 +385,7 @@ class Simulator:
         ``inputs`` maps each graph input to an array of shape ``(ticks, batch, *shape)`` or
         ``(ticks, *shape)`` (the same for every instance), or to a constant.
         ``record=False`` runs without the probes (a transient nobody looks at), keeps nothing
-        per tick and returns an empty recording.
+        per tick and returns an empty recording (no keys, no ticks).
 
         The run goes in chunks of about half a second of wall time (``chunk`` fixes their
         length in ticks). Between chunks: ``sink`` (a :class:`RecordingWriter`) receives the
@@ -486,6 +486,8 @@ class Simulator:
                     pass  # the error being raised says more; the writer's prefix is kept
             raise
         bar.close()
+        if not record:  # nothing per tick, not even the tick numbers
+            return Recording(np.zeros(0, np.int64), {}, self.dt)
         return self._recording(R, t0, 0, done)
 
     # ----- the non-finite guard -------------------------------------------------------------------

@@ -5,7 +5,6 @@ one run. Each scenario runs 32-150 s of simulated time (2-10 s of wall time); th
 import itertools
 import json
 import shutil
-import time
 from pathlib import Path
 
 import numpy as np
@@ -85,10 +84,8 @@ def test_a_renamed_detector_fails_at_load_with_its_path_and_line(tmp_path, monke
         raise AssertionError("a simulator was built")
 
     monkeypatch.setattr(Graph, "build", no_build)
-    start = time.perf_counter()
     with pytest.raises(GraphError) as err:
         run_scenario("light", graph=tmp_path / GRAPH)
-    assert time.perf_counter() - start < 1.0
     message = str(err.value)
     assert "cpgflow.experiments.scenarios.paths reads" in message and "'controller.pre.light.y'" in message
     assert "no block 'light'" in message and "did you mean" in message

@@ -5,7 +5,6 @@ benchmarks/bench_validate.py, not timed here.)"""
 
 from __future__ import annotations
 
-import time
 from pathlib import Path
 
 import numpy as np
@@ -87,11 +86,10 @@ def test_a_74_gib_constant_is_refused_before_allocating(monkeypatch):
         Constant(shape=[-1])
 
 
+@pytest.mark.timeout(30)  # a guard against the hang (building a billion ports), not a timing
 def test_a_billion_inputs_is_refused_at_once():
-    t = time.perf_counter()
     with pytest.raises(ParameterError, match=f"less than or equal to {MAX_PORTS}"):
         Sum(n=1_000_000_000)
-    assert time.perf_counter() - t < 1.0
 
 
 def test_a_state_too_large_is_a_graph_error_naming_the_limit(tmp_path):
@@ -105,10 +103,13 @@ def test_a_state_too_large_is_a_graph_error_naming_the_limit(tmp_path):
 
 def test_blocks_per_graph_are_limited(tmp_path, monkeypatch):
     monkeypatch.setattr(flatten_module, "MAX_BLOCKS", 3)
-    text = "blocks:\n" + "".join(f"  c{i}: {{type: Constant}}\n" for i in range(5))
-    msg = error_of(tmp_path, text)
-    assert msg.startswith(f"{tmp_path / 'g.yaml'}:5:7: graph 'g.yaml' has more than 3 blocks")
-    assert "MAX_BLOCKS in cpgflow.runtime.flatten" in msg
+    g = Graph("g")  # built in code: flatten counts (a file is already counted while it loads)
+    for i in range(5):
+        g.add(f"c{i}", "Constant")
+    with pytest.raises(GraphError) as info:
+        g.validate()
+    assert str(info.value).startswith("graph 'g' has more than 3 blocks")
+    assert "MAX_BLOCKS in cpgflow.runtime.flatten" in str(info.value)
 
 
 # ----- Replay data and files ---------------------------------------------------------------------

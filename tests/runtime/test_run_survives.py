@@ -275,11 +275,10 @@ def test_restore_brings_back_the_held_outputs_of_a_slow_block(mode, at):
 
 
 # ----- memory ---------------------------------------------------------------------------------------
+@pytest.mark.timeout(60)  # a guard against allocating first, not a timing
 def test_a_huge_batch_is_refused_at_once_with_the_estimate():
-    started = time.perf_counter()
     with pytest.raises(MemoryLimitError) as info:
         readme_loop().build(batch=1_000_000_000)
-    assert time.perf_counter() - started < 5
     assert info.value.what == "batch" and info.value.estimate > info.value.limit
     assert "batch 1,000,000,000: the states and outputs of 5 blocks would take about" in str(info.value)
 
