@@ -2,30 +2,47 @@
 
 Run it in a venv of its own (it installs nothing; mutmut and cpgflow[test] must be there)::
 
-    python -m venv /tmp/mutvenv && /tmp/mutvenv/bin/pip install -e '.[test]' 'mutmut>=3.3,<4'
-    nice /tmp/mutvenv/bin/python benchmarks/mutation.py [--only blocks/selector.py ...] [--jobs 2]
+    python -m venv /tmp/mutvenv && /tmp/mutvenv/bin/pip install -e '.[test]' 'mutmut>=3.10,<4'
+
+A sampled score (what the README quotes; ~6,000 mutants take many hours on two cores, a sample of
+300 about half an hour)::
+
+    nice -n 10 /tmp/mutvenv/bin/python benchmarks/mutation.py --sample 300 --seed 0 --jobs 2
+
+generates every mutant and mutmut's test-coverage stats once (``mutmut run`` with a name that
+matches no mutant: mutmut mutates every file and runs the suite under its trampolines, saves both,
+then stops at its "nothing matches" check), lists every mutant from mutmut's meta files (the
+population), draws a uniform sample of N with ``random.Random(SEED)`` from the sorted names, runs
+exactly those (``mutmut run --max-children JOBS NAME...``) and prints killed / N with a 95 %
+Wilson interval per package (runtime/, blocks/) and in all, the population size and the wall
+time. The full run (every mutant) is the same command without ``--sample``; ``--only FILE...``
+restricts it to some source files. ``--report-only`` prints the score of the last run again,
+``--survivors`` lists the mutants not killed (``mutmut show NAME`` in STAGE prints a diff).
 
 mutmut names a mutant by its file's path and the tests import ``cpgflow.blocks.selector``, not
 ``blocks.selector`` (the folders are mapped onto the namespace only by the installation). So the
 script stages a tree laid out as the installed namespace, ``STAGE/cpgflow/{runtime,blocks,...}``
-plus ``tests/`` and the files the tests read, with ``benchmarks/mutmut.cfg`` as its setup.cfg,
-and runs ``mutmut run`` there: mutmut's copy of ``cpgflow/`` comes first on ``sys.path``, ahead of
-the editable install's finder, so the tests import the mutated code (the script checks that it
-does: a run in which no test covers any mutant stops with mutmut's own error). Nothing in the
-working tree is touched.
+plus ``tests/`` and the files the tests read, copied from the current working tree each run (the
+old stage, its mutants and stats are deleted first), with ``benchmarks/mutmut.cfg`` as its
+setup.cfg, and runs ``mutmut run`` there: mutmut's copy of ``cpgflow/`` comes first on
+``sys.path``, ahead of the editable install's finder, so the tests import the mutated code (a run
+in which no test covers any mutant stops with mutmut's own error). Nothing in the working tree is
+touched.
 
-It prints killed / total per module and in all; a mutant that survives is listed with
-``--survivors`` (``mutmut show NAME`` in STAGE prints its diff). "total" counts every mutant that
-was tested (killed, survived, timed out: a time-out counts as killed, as mutmut counts it);
-mutants no fast test reaches ("no tests") count as survivors; mutants outside ``--only`` are left
-out. Equivalent mutants are not excluded here: the report names them with the reason.
+Counting: killed, timed out and segfaulted mutants are killed (mutmut's convention: the tests saw
+each fail); survivors and mutants no fast test reaches ("no tests") are not. A mutant listed in
+EQUIVALENT (it cannot change behaviour; the reason says why) is left out of the numerator and the
+denominator, and the report says how many were left out.
 """
 
 from __future__ import annotations
 
 import argparse
 import collections
+import json
+import math
 import os
+import random
 import shutil
 import subprocess
 import sys
@@ -34,8 +51,12 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGES = ("runtime", "blocks", "graphs", "robots", "experiments")
-KILLED = {"killed", "timeout", "segfault"}  # mutmut's names: the tests saw each of these fail
-NOT_RUN = {"not checked"}  # outside --only: neither killed nor survived
+MUTATED = ("runtime", "blocks")  # benchmarks/mutmut.cfg's source_paths, the packages scored
+KILLED = {1, 3, 36, -24, 24, 152, 255, -11, -9}  # mutmut's exit codes for killed, timeout, segfault
+NO_MATCH = "cpgflow.__generate_mutants_and_stats_only__"  # a mutant name that matches nothing
+
+# mutant name -> why it cannot change what any caller observes (left out of the score)
+EQUIVALENT: dict[str, str] = {}
 
 
 def stage(dest: Path) -> None:
@@ -54,21 +75,26 @@ def stage(dest: Path) -> None:
     shutil.copy2(ROOT / "benchmarks" / "mutmut.cfg", dest / "setup.cfg")
 
 
-def results(stage_dir: Path) -> dict[str, str]:
-    """mutant name -> status, from ``mutmut results --all true``."""
-    out = subprocess.run(
-        [sys.executable, "-m", "mutmut", "results", "--all", "true"],
-        cwd=stage_dir,
-        capture_output=True,
-        text=True,
-        check=True,
-    ).stdout
-    status = {}
-    for line in out.splitlines():
-        name, sep, state = line.strip().rpartition(": ")
-        if sep:
-            status[name] = state.strip()
-    return status
+def mutmut(stage_dir: Path, *args: str) -> subprocess.CompletedProcess:
+    env = {**os.environ, "PYTHONDONTWRITEBYTECODE": "1"}
+    return subprocess.run([sys.executable, "-m", "mutmut", *args], cwd=stage_dir, env=env)
+
+
+def exit_codes(stage_dir: Path) -> dict[str, int | None]:
+    """mutant name -> mutmut's exit code (None: not run), from mutmut's meta file of each source file."""
+    codes: dict[str, int | None] = {}
+    for meta in sorted((stage_dir / "mutants" / "cpgflow").rglob("*.py.meta")):
+        codes.update(json.loads(meta.read_text(encoding="utf-8"))["exit_code_by_key"])
+    return codes
+
+
+def generate(stage_dir: Path, jobs: int) -> dict[str, int | None]:
+    """Every mutant and the coverage stats, without running any mutant."""
+    mutmut(stage_dir, "run", "--max-children", str(jobs), NO_MATCH)  # fails at "nothing matches"
+    codes = exit_codes(stage_dir)
+    if not codes or not (stage_dir / "mutants" / "mutmut-stats.json").is_file():
+        sys.exit("mutmut made no mutants or no stats: see its output above")
+    return codes
 
 
 def module_of(mutant: str) -> str:
@@ -78,44 +104,83 @@ def module_of(mutant: str) -> str:
     return "/".join(parts[1:k]) + ".py"
 
 
+def wilson(k: int, n: int, z: float = 1.959964) -> tuple[float, float]:
+    """95 % Wilson score interval of a proportion k / n."""
+    if n == 0:
+        return 0.0, 1.0
+    p = k / n
+    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
+    return max(0.0, centre - half), min(1.0, centre + half)
+
+
+def report(codes: dict[str, int | None], population: int, survivors: bool) -> None:
+    """killed / total with its interval per package, per module and in all."""
+    scored = {m: c for m, c in codes.items() if m not in EQUIVALENT and c is not None}
+    groups: dict[str, list[bool]] = collections.defaultdict(list)
+    for name, code in scored.items():
+        mod = module_of(name)
+        groups[mod.split("/")[0] + "/"].append(code in KILLED)
+        groups["  " + mod].append(code in KILLED)
+        groups["all"].append(code in KILLED)
+    print(f"\npopulation {population} mutants; scored {len(scored)}", end="")
+    left = sum(1 for m in codes if m in EQUIVALENT)
+    print(f" ({left} equivalent left out)" if left else "")
+    print(f"{'':34} {'killed':>7} {'n':>5} {'score':>7}  95 % Wilson interval")
+    order = sorted(groups, key=lambda g: (g == "all", g.strip().split("/")[0], g.startswith("  "), g))
+    for g in order:
+        k, n = sum(groups[g]), len(groups[g])
+        lo, hi = wilson(k, n)
+        print(f"{g:34} {k:7} {n:5} {k / n:7.1%}  [{lo:.1%}, {hi:.1%}]")
+    if survivors:
+        for name, code in sorted(scored.items()):
+            if code not in KILLED:
+                print(f"  survived ({code}) {name}")
+    for name in sorted(m for m in codes if m in EQUIVALENT):
+        print(f"  equivalent {name}: {EQUIVALENT[name]}")
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--stage", type=Path, default=Path("/tmp/cpgflow-mutation"), help="staging folder")
     ap.add_argument("--only", nargs="*", default=[], help="source files to mutate, e.g. blocks/selector.py")
+    ap.add_argument("--sample", type=int, help="run a uniform random sample of this many mutants")
+    ap.add_argument("--seed", type=int, default=0, help="seed of the sample")
     ap.add_argument("--jobs", type=int, default=2, help="mutmut's --max-children")
     ap.add_argument("--report-only", action="store_true", help="print the score of the last run")
     ap.add_argument("--survivors", action="store_true", help="list the surviving mutants")
     args = ap.parse_args(argv)
 
     start = time.perf_counter()
-    if not args.report_only:
+    sample_file = args.stage / "sample.json"
+    if args.report_only:
+        codes = exit_codes(args.stage)
+        population = len(codes)
+        if sample_file.is_file():
+            chosen = json.loads(sample_file.read_text(encoding="utf-8"))["mutants"]
+            codes = {m: codes[m] for m in chosen}
+    elif args.sample:
+        stage(args.stage)
+        codes = generate(args.stage, args.jobs)
+        population = len(codes)
+        t_generate = time.perf_counter() - start
+        chosen = random.Random(args.seed).sample(sorted(codes), min(args.sample, population))
+        sample_file.write_text(json.dumps({"seed": args.seed, "mutants": chosen}), encoding="utf-8")
+        mutmut(args.stage, "run", "--max-children", str(args.jobs), *chosen)
+        codes = exit_codes(args.stage)
+        codes = {m: codes[m] for m in chosen}
+        print(f"\nsample of {len(chosen)} (seed {args.seed}); mutants and stats in {t_generate:.0f} s")
+    else:
         stage(args.stage)
         names = [f"cpgflow.{Path(f).with_suffix('').as_posix().replace('/', '.')}.*" for f in args.only]
-        env = {**os.environ, "PYTHONDONTWRITEBYTECODE": "1"}
-        cmd = [sys.executable, "-m", "mutmut", "run", "--max-children", str(args.jobs), *names]
-        code = subprocess.run(cmd, cwd=args.stage, env=env).returncode
+        code = mutmut(args.stage, "run", "--max-children", str(args.jobs), *names).returncode
         if code:
             return code
-    status = results(args.stage)
-    per: dict[str, collections.Counter] = collections.defaultdict(collections.Counter)
-    for name, state in status.items():
-        if state not in NOT_RUN:
-            per[module_of(name)][state] += 1
-    total = collections.Counter()
-    print(f"\n{'module':34} {'killed':>7} {'total':>6} {'score':>7}  other")
-    for mod in sorted(per):
-        c = per[mod]
-        total.update(c)
-        killed, n = sum(c[s] for s in KILLED), sum(c.values())
-        other = ", ".join(f"{s} {k}" for s, k in sorted(c.items()) if s not in KILLED)
-        print(f"{mod:34} {killed:7} {n:6} {killed / n:7.1%}  {other}")
-    killed, n = sum(total[s] for s in KILLED), sum(total.values())
-    if n:
-        print(f"{'all':34} {killed:7} {n:6} {killed / n:7.1%}")
-    if args.survivors:
-        for name, state in sorted(status.items()):
-            if state not in KILLED | NOT_RUN:
-                print(f"  {state:10} {name}")
+        codes = exit_codes(args.stage)
+        population = len(codes)
+        if args.only:
+            codes = {m: c for m, c in codes.items() if module_of(m) in args.only}
+    report(codes, population, args.survivors)
     print(f"wall time {time.perf_counter() - start:.0f} s")
     return 0
 
