@@ -157,6 +157,12 @@ class Obstacle(_Model):
     yaw_deg: float = 0.0
     z: float | None = None
 
+    @model_validator(mode="after")
+    def _positive(self):
+        if min(self.size) <= 0:
+            raise ValueError(f"size must be positive, got {list(self.size)}")
+        return self
+
 
 class Light(_Model):
     position: tuple[float, float, float]
@@ -185,12 +191,14 @@ class Predator(_Model):
     bearing_deg: float = 180.0
     amplitude: float = Field(1.0, ge=0, le=1, description="AW stimulus strength")
     distance: float | None = Field(None, gt=0, description="m from the base centre")
-    size: tuple[float, float, float] = (0.15, 0.3, 0.3)
+    size: tuple[float, float, float] = (0.15, 0.3, 0.3)  # checked positive below
     speed: float = Field(0.0, ge=0, description="m/s toward the robot (0: it stays where it appeared)")
     reach: float = Field(0.25, gt=0, description="m: a chasing predator comes no closer to the base centre")
 
     @model_validator(mode="after")
     def _body_to_chase(self):
+        if min(self.size) <= 0:
+            raise ValueError(f"size must be positive, got {list(self.size)}")
         if self.speed > 0 and self.distance is None:
             raise ValueError("a chasing predator (speed > 0) needs a body: give 'distance'")
         return self

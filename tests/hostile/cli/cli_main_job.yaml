@@ -93,3 +93,6 @@
 - id: run-main-out-under-a-file
   args: run --out cli_stim.yaml/runs --seconds 1 -q
   expect: 'command line: --out cli_stim.yaml/runs: ''cli_stim.yaml'' is a file, not a folder'
+- id: world_negative_obstacle_size
+  args: run --world cli_world_bad_size.yaml --seconds 1 -q --out /tmp/cpgflow-hostile-never/m
+  expect: 'cli_world_bad_size.yaml:3:5: obstacles.0: size must be positive, got [0.2, -0.1, 0.1]'
