@@ -44,6 +44,7 @@ import math
 import os
 import random
 import shutil
+import signal
 import subprocess
 import sys
 import time
@@ -77,7 +78,11 @@ def stage(dest: Path) -> None:
 
 def mutmut(stage_dir: Path, *args: str) -> subprocess.CompletedProcess:
     env = {**os.environ, "PYTHONDONTWRITEBYTECODE": "1"}
-    return subprocess.run([sys.executable, "-m", "mutmut", *args], cwd=stage_dir, env=env)
+    # started in the background by a shell (``cmd &``), SIGINT is ignored and the child would
+    # inherit that: the tests of Ctrl-C handling need it delivered
+    restore = lambda: signal.signal(signal.SIGINT, signal.SIG_DFL)  # noqa: E731
+    cmd = [sys.executable, "-m", "mutmut", *args]
+    return subprocess.run(cmd, cwd=stage_dir, env=env, preexec_fn=restore)
 
 
 def exit_codes(stage_dir: Path) -> dict[str, int | None]:
@@ -95,6 +100,33 @@ def generate(stage_dir: Path, jobs: int) -> dict[str, int | None]:
     if not codes or not (stage_dir / "mutants" / "mutmut-stats.json").is_file():
         sys.exit("mutmut made no mutants or no stats: see its output above")
     return codes
+
+
+def function_hashes(stage_dir: Path) -> dict[str, str]:
+    """mutated function -> mutmut's hash of its source, from its stats."""
+    stats = json.loads((stage_dir / "mutants" / "mutmut-stats.json").read_text(encoding="utf-8"))
+    return stats["function_hashes"]
+
+
+def kept_kills(last: Path, chosen: list[str], hashes: dict[str, str]) -> dict[str, int]:
+    """The mutants of ``chosen`` the last run of the same seed killed, in functions whose source is
+    unchanged since: the same mutant, and tests were only added, so it is killed again."""
+    if not last.is_file():
+        return {}
+    old = json.loads(last.read_text(encoding="utf-8"))
+    kept = {}
+    for m in chosen:
+        fn = m.partition("__mutmut_")[0]
+        if old["codes"].get(m) in KILLED and fn in hashes and old["hashes"].get(fn) == hashes[fn]:
+            kept[m] = old["codes"][m]
+    return kept
+
+
+def save_results(folder: Path, seed: int, population: int, codes: dict, hashes: dict[str, str]) -> None:
+    """A sample's results, kept outside the stage (which the next run deletes) for --keep-kills."""
+    folder.mkdir(parents=True, exist_ok=True)
+    record = {"seed": seed, "population": population, "codes": codes, "hashes": hashes}
+    (folder / f"seed{seed}.json").write_text(json.dumps(record), encoding="utf-8")
 
 
 def module_of(mutant: str) -> str:
@@ -146,6 +178,14 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--only", nargs="*", default=[], help="source files to mutate, e.g. blocks/selector.py")
     ap.add_argument("--sample", type=int, help="run a uniform random sample of this many mutants")
     ap.add_argument("--seed", type=int, default=0, help="seed of the sample")
+    ap.add_argument(
+        "--keep-kills",
+        action="store_true",
+        help="do not run again the mutants the last run of this seed killed in unchanged functions",
+    )
+    ap.add_argument(
+        "--results", type=Path, default=Path("/tmp/cpgflow-mutation-results"), help="sample results"
+    )
     ap.add_argument("--jobs", type=int, default=2, help="mutmut's --max-children")
     ap.add_argument("--report-only", action="store_true", help="print the score of the last run")
     ap.add_argument("--survivors", action="store_true", help="list the surviving mutants")
@@ -157,8 +197,11 @@ def main(argv: list[str] | None = None) -> int:
         codes = exit_codes(args.stage)
         population = len(codes)
         if sample_file.is_file():
-            chosen = json.loads(sample_file.read_text(encoding="utf-8"))["mutants"]
-            codes = {m: codes[m] for m in chosen}
+            sample = json.loads(sample_file.read_text(encoding="utf-8"))
+            last = args.results / f"seed{sample['seed']}.json"
+            kept = json.loads(last.read_text(encoding="utf-8"))["codes"] if last.is_file() else {}
+            codes = {m: kept.get(m) if codes[m] is None else codes[m] for m in sample["mutants"]}
+            save_results(args.results, sample["seed"], population, codes, function_hashes(args.stage))
     elif args.sample:
         stage(args.stage)
         codes = generate(args.stage, args.jobs)
@@ -166,10 +209,16 @@ def main(argv: list[str] | None = None) -> int:
         t_generate = time.perf_counter() - start
         chosen = random.Random(args.seed).sample(sorted(codes), min(args.sample, population))
         sample_file.write_text(json.dumps({"seed": args.seed, "mutants": chosen}), encoding="utf-8")
-        mutmut(args.stage, "run", "--max-children", str(args.jobs), *chosen)
-        codes = exit_codes(args.stage)
+        hashes = function_hashes(args.stage)
+        kept = kept_kills(args.results / f"seed{args.seed}.json", chosen, hashes) if args.keep_kills else {}
+        todo = [m for m in chosen if m not in kept]
+        if todo:
+            mutmut(args.stage, "run", "--max-children", str(args.jobs), *todo)
+        codes = {**exit_codes(args.stage), **kept}
         codes = {m: codes[m] for m in chosen}
-        print(f"\nsample of {len(chosen)} (seed {args.seed}); mutants and stats in {t_generate:.0f} s")
+        save_results(args.results, args.seed, population, codes, hashes)
+        print(f"\nsample of {len(chosen)} (seed {args.seed}); mutants and stats in {t_generate:.0f} s;")
+        print(f"{len(kept)} kills kept from the last run of this seed, {len(todo)} mutants run")
     else:
         stage(args.stage)
         names = [f"cpgflow.{Path(f).with_suffix('').as_posix().replace('/', '.')}.*" for f in args.only]
