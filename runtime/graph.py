@@ -10,6 +10,7 @@ from __future__ import annotations
 import copy
 import difflib
 import re
+from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any, Literal
 
@@ -235,29 +236,53 @@ class Graph:
         parameter ("did you mean" if not), and the block's parameters with it are valid — as the
         member will run it, with the overrides already set on the way to it. The error is a
         :class:`ParameterError` naming the block path, with no location (the value came from
-        code or the command line, not from a graph file)."""
-        if not isinstance(target, str):
-            raise ParameterError(f"a parameter is named 'block.param', got {target!r}")
-        member, _, param = target.rpartition(".")
-        if not member or not param:
-            raise ParameterError(f"'{target}' is not 'block.param'")
+        code or the command line, not from a graph file). Parameters that constrain each other
+        (a detector's threshold and release) are set together with :meth:`set_params`."""
+        return self.set_params({target: value})
+
+    def set_params(self, overrides: Mapping[str, Any] | Iterable[tuple[str, Any]]) -> Graph:
+        """Set several parameters at once, checked as :meth:`set_param` checks one, but each
+        block with all of its new values together: ``{"det.threshold": 1.7, "det.release": 1.5}``
+        is valid even where either alone would contradict the other's old value. Nothing is set
+        unless every override is valid."""
+        items = list(overrides.items()) if isinstance(overrides, Mapping) else list(overrides)
+        by_member: dict[str, dict[str, Any]] = {}
+        for target, value in items:
+            if not isinstance(target, str):
+                raise ParameterError(f"a parameter is named 'block.param', got {target!r}")
+            member, _, param = target.rpartition(".")
+            if not member or not param:
+                raise ParameterError(f"'{target}' is not 'block.param'")
+            by_member.setdefault(member, {})[param] = value
+        for member, updates in by_member.items():
+            self._check_member_params(member, updates)
+        for target, value in items:
+            top_name, _, rest = target.partition(".")
+            top = self.nodes[top_name]
+            top.params = {**top.params, rest: value}
+        return self
+
+    def _check_member_params(self, member: str, updates: dict[str, Any]) -> None:
+        """Are ``updates`` valid parameters of the block at path ``member``, together with the
+        parameters it runs with (its own, and the overrides set on the way to it)?"""
         chain = self._member_chain(member)
         node = chain[-1][1]
         if node.is_subgraph:
             raise ParameterError(
                 f"'{member}' is a subgraph, not a block: name one of its blocks "
-                f"({', '.join(node.subgraph.nodes)}) in '{member}.BLOCK.{param}'"
+                f"({', '.join(node.subgraph.nodes)}) in '{member}.BLOCK.{next(iter(updates))}'"
             )
         cls = node.block_class()
         fields = cls.Params.model_fields
-        if param not in fields:
-            close = difflib.get_close_matches(param, list(fields), n=1)
-            hint = (
-                f" — did you mean '{close[0]}'?"
-                if close
-                else f" (its parameters: {', '.join(fields) or 'none'})"
-            )
-            raise ParameterError(f"block '{member}': {cls.__name__} has no parameter '{param}'{hint}")
+        for param in updates:
+            if param not in fields:
+                close = difflib.get_close_matches(param, list(fields), n=1)
+                hint = (
+                    f" — did you mean '{close[0]}'?"
+                    if close
+                    else f" (its parameters: {', '.join(fields) or 'none'})"
+                )
+                raise ParameterError(f"block '{member}': {cls.__name__} has no parameter '{param}'{hint}")
         effective = dict(node.params)
         for depth in range(len(chain) - 2, -1, -1):  # inner overrides first, the outer ones win
             rel = ".".join(name for name, _ in chain[depth + 1 :])
@@ -269,15 +294,11 @@ class Graph:
                     if k.startswith(rel + ".") and "." not in k[len(rel) + 1 :]
                 }
             )
-        effective[param] = value
+        effective.update(updates)
         try:
             cls.validate_params(effective)
         except ParameterError as exc:
             raise ParameterError(f"block '{member}': {exc.message}") from None
-        top_name, _, rest = target.partition(".")
-        top = self.nodes[top_name]
-        top.params = {**top.params, rest: value}
-        return self
 
     def _member_chain(self, path: str) -> list[tuple[str, Node]]:
         """The nodes on the way to the member at dotted ``path``, outermost first."""

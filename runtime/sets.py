@@ -54,13 +54,17 @@ def parse_set(items: Iterable[str]) -> list[Override]:
 
 
 def apply_sets(graph: Graph, sets: Sequence[tuple[str, Any]]) -> Graph:
-    """Set every override on ``graph`` (in place, checked as ``Graph.set_param`` checks); returns
-    it. A rejected override is a CommandLineError naming the item, not a place in a graph file."""
+    """Set every override on ``graph`` (in place, checked as ``Graph.set_params`` checks: the
+    overrides of one block together, so ``--set d.threshold=1.7 --set d.release=1.5`` is valid
+    where either alone would contradict the other's old value); returns it. A rejected
+    override is a CommandLineError naming the items, not a place in a graph file."""
+    groups: dict[str, list[tuple[str, Any]]] = {}
     for item in sets:
-        target, value = item
+        groups.setdefault(item[0].rpartition(".")[0], []).append(item)
+    for group in groups.values():
         try:
-            graph.set_param(target, value)
+            graph.set_params([(target, value) for target, value in group])
         except CpgflowError as exc:
-            text = getattr(item, "text", f"{target}={value}")
+            text = " --set ".join(getattr(item, "text", f"{item[0]}={item[1]}") for item in group)
             raise CommandLineError(f"--set {text}: {exc.message}") from None
     return graph

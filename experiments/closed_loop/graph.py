@@ -42,8 +42,7 @@ def closed_loop_graph(
         g.set_param(P.SEED, int(seed))
     if gui:
         g.set_param(P.GUI, True)
-    for target, value in sets:
-        g.set_param(target, value)
+    g.set_params(sets)  # together: parameters that constrain each other may change as one
     return g
 
 

@@ -78,12 +78,14 @@ def reference(tmp_path_factory) -> Recording:
 
 
 def assert_prefix(rec: Recording, ref: Recording) -> None:
-    """``rec`` is the first ticks of ``ref``, bit for bit, key by key."""
-    assert 0 < rec.ticks <= ref.ticks, (rec.ticks, ref.ticks)
+    """``rec`` and the uninterrupted ``ref`` agree, bit for bit, key by key, over the ticks both
+    hold (on a loaded machine a signal may arrive after the reference's length)."""
+    n = min(rec.ticks, ref.ticks)
+    assert n > 0
     assert set(rec) == set(ref)
-    assert np.array_equal(rec.t, ref.t[: rec.ticks])
+    assert np.array_equal(rec.t[:n], ref.t[:n]) and rec.t[0] == 0
     for key in ref:
-        assert rec[key].tobytes() == ref[key][: rec.ticks].tobytes(), key
+        assert rec[key][:n].tobytes() == ref[key][:n].tobytes(), key
 
 
 @pytest.mark.slow

@@ -216,8 +216,8 @@ def test_the_first_signal_sets_the_flag_and_a_second_one_aborts():
         assert not stop()
         os.kill(os.getpid(), signal.SIGTERM)
         assert stop() and stop.name == "SIGTERM" and stop.exit_code == 143
-        with pytest.raises(KeyboardInterrupt):
-            os.kill(os.getpid(), signal.SIGINT)
+        with pytest.raises(KeyboardInterrupt):  # SIGTERM again: a background shell may ignore SIGINT
+            os.kill(os.getpid(), signal.SIGTERM)
     assert signal.getsignal(signal.SIGTERM) is before  # the handlers are put back
 
 

@@ -510,3 +510,25 @@ def test_includes_of_includes_are_bounded_while_loading(tmp_path, monkeypatch):
         f"{tmp_path / 'top.yaml'}:4:15: the graph and its subgraphs hold more than 50 blocks "
         "(the limit, flatten.MAX_BLOCKS)"
     )
+
+
+def test_parameters_that_constrain_each_other_are_set_together():
+    g = Graph.load("preprocessing.yaml")
+    with pytest.raises(ParameterError, match="release = 2.7 must lie on the inactive side of threshold = 1.7"):
+        g.set_param("losing_contact.threshold", 1.7)  # alone, it contradicts the old release
+    g.set_params({"losing_contact.threshold": 1.7, "losing_contact.release": 1.5})
+    assert g.nodes["losing_contact"].params["threshold"] == 1.7
+    with pytest.raises(ParameterError):  # one bad override: nothing is set
+        g.set_params({"losing_contact.threshold": 3.2, "losing_contact.nope": 1})
+    assert g.nodes["losing_contact"].params["threshold"] == 1.7
+
+
+def test_set_options_of_one_block_are_checked_together(capsys):
+    from cpgflow.runtime.cli import main
+
+    ok = ["--set", "pre.losing_contact.threshold=1.7", "--set", "pre.losing_contact.release=1.5"]
+    assert main(["validate", "amos_wd06.yaml", *ok, "--quiet"]) == 0
+    assert main(["validate", "amos_wd06.yaml", *ok[:2]]) == 2
+    assert capsys.readouterr().err.startswith(
+        "command line: --set pre.losing_contact.threshold=1.7: block 'pre.losing_contact': "
+    )
