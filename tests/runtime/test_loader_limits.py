@@ -514,7 +514,8 @@ def test_includes_of_includes_are_bounded_while_loading(tmp_path, monkeypatch):
 
 def test_parameters_that_constrain_each_other_are_set_together():
     g = Graph.load("preprocessing.yaml")
-    with pytest.raises(ParameterError, match="release = 2.7 must lie on the inactive side of threshold = 1.7"):
+    contradiction = "release = 2.7 must lie on the inactive side of threshold = 1.7"
+    with pytest.raises(ParameterError, match=contradiction):
         g.set_param("losing_contact.threshold", 1.7)  # alone, it contradicts the old release
     g.set_params({"losing_contact.threshold": 1.7, "losing_contact.release": 1.5})
     assert g.nodes["losing_contact"].params["threshold"] == 1.7
