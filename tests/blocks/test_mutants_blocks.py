@@ -1,0 +1,64 @@
+"""Blocks whose behaviour the rest of the fast suite left unpinned (mutants of
+benchmarks/mutation.py lived): Replay after its end, Concat in both modes, the post-integrator's
+saturation. Expected values are written out by hand from each block's documented equation."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from cpgflow.runtime import Graph
+from cpgflow.runtime.fileformat import InputSpec
+
+
+def _run(g: Graph, probe: str, ticks: int, batch: int, mode: str, inputs=None) -> np.ndarray:
+    g.probe(probe)
+    return g.build(batch=batch, mode=mode).run(ticks, inputs=inputs or {})[probe]
+
+
+@pytest.mark.parametrize(
+    "after_end, expected",
+    [
+        ("hold", [1, 2, 3, 3, 3, 3, 3]),
+        ("cycle", [1, 2, 3, 1, 2, 3, 1]),
+        ("zero", [1, 2, 3, 0, 0, 0, 0]),
+    ],
+)
+def test_replay_after_its_end_holds_cycles_or_outputs_zeros(after_end, expected, mode):
+    batch = 1 if mode == "single" else 2
+    g = Graph()
+    g.add("src", "Replay", {"data": [1.0, 2.0, 3.0], "after_end": after_end})
+    y = _run(g, "src.y", 7, batch, mode)
+    assert y.shape == (7, batch)
+    for i in range(batch):
+        assert y[:, i].tolist() == expected
+
+
+def test_concat_joins_vectors_and_scalars_in_input_order(mode):
+    g = Graph()
+    g.inputs["v"] = InputSpec(dtype="float64", shape=[2])
+    g.inputs["s"] = InputSpec(dtype="float64")
+    g.add("cat", "Concat", {"sizes": [2, None]}, inputs={"in0": "inputs.v", "in1": "inputs.s"})
+    v = np.array([[[1.0, 2.0], [10.0, 20.0]], [[3.0, 4.0], [30.0, 40.0]]])  # (ticks 2, batch 2, 2)
+    s = np.array([[5.0, 50.0], [6.0, 60.0]])
+    expected = [[[1, 2, 5], [10, 20, 50]], [[3, 4, 6], [30, 40, 60]]]
+    if mode == "single":  # one instance: the first column
+        v, s, expected = v[:, 0], s[:, 0], [[row[0]] for row in expected]
+    y = _run(g, "cat.y", 2, 1 if mode == "single" else 2, mode, {"v": v, "s": s})
+    assert y.tolist() == expected
+
+
+def test_the_post_integrator_saturates_at_plus_and_minus_one(mode):
+    # a1 = +1 and a2 = +1 held: no jumps; o1 (iota +1) climbs by s_up = 2/(2p+1) and stops at 1,
+    # o2 (iota -1) falls by s_down = -2/((p-1)(2p+1)) and stops at -1 (spec §2)
+    g = Graph()
+    g.inputs["a"] = InputSpec(dtype="float64")
+    g.inputs["p"] = InputSpec(dtype="int64")
+    g.add("post", "PostIntegrator", {}, inputs={"a1": "inputs.a", "a2": "inputs.a", "p": "inputs.p"})
+    g.probe("post.o1", "post.o2")
+    ticks = 40
+    rec = g.build(mode=mode).run(ticks, inputs={"a": np.ones(ticks), "p": np.full(ticks, 4, dtype=np.int64)})
+    o1, o2 = rec["post.o1"][:, 0], rec["post.o2"][:, 0]
+    assert o1.max() == 1.0 and o1[-1] == 1.0
+    assert o2.min() == -1.0 and o2[-1] == -1.0
+    assert np.allclose(np.diff(o1[1:6]), 2 / 9)  # s_up at p = 4: N = 9

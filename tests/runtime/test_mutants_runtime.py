@@ -1,0 +1,116 @@
+"""Framework behaviour the rest of the fast suite left unpinned (mutants of
+benchmarks/mutation.py lived): a recording's prefix on disk, graph editing, the check of a vector
+default, the memory limit's source. Expected values are hand-computed or read from the OS."""
+
+from __future__ import annotations
+
+import os
+import textwrap
+
+import numpy as np
+import pytest
+
+from cpgflow.runtime import Graph, GraphError, Recording, RecordingWriter
+from cpgflow.runtime.cli import main
+
+
+def _ticks(t0: int, n: int) -> Recording:
+    t = np.arange(t0, t0 + n)
+    return Recording(t, {"a.y": t.astype(float)[:, None]})
+
+
+# ----- recordings written while a run goes ------------------------------------------------------
+def test_the_first_chunk_is_on_disk_at_once_and_later_ones_wait_for_the_interval(tmp_path):
+    path = tmp_path / "r.npz"
+    w = RecordingWriter(path, flush_seconds=3600.0)
+    w.write(_ticks(0, 5))  # the first chunk: written at once, a killed run keeps it
+    w.write(_ticks(5, 5))  # within the interval: buffered
+    assert len(list(w.folder.glob("chunk-*.npz"))) == 1
+    prefix = Recording.load(path)  # no file yet: the chunks' prefix
+    assert not prefix.complete and prefix.t.tolist() == [0, 1, 2, 3, 4]
+    w.close()
+    full = Recording.load(path)
+    assert full.complete and full["a.y"][:, 0].tolist() == list(range(10))
+    assert not w.folder.exists()
+
+
+def test_a_gap_in_the_chunks_ends_the_prefix_there(tmp_path):
+    path = tmp_path / "r.npz"
+    w = RecordingWriter(path, flush_seconds=0.0)  # every write is a chunk
+    for t0 in (0, 4, 8):
+        w.write(_ticks(t0, 4))
+    chunks = sorted(w.folder.iterdir())
+    assert len(chunks) == 3
+    chunks[1].unlink()  # ticks 4..7 lost: 8..11 do not follow 0..3
+    rec = Recording.load(path)
+    assert not rec.complete and rec.t.tolist() == [0, 1, 2, 3]
+    assert rec["a.y"][:, 0].tolist() == [0.0, 1.0, 2.0, 3.0]
+
+
+# ----- graph editing ----------------------------------------------------------------------------
+def _pair() -> Graph:
+    g = Graph()
+    g.add("a", "Constant", {"value": 1.0})
+    g.add("b", "Gain", {"k": 2.0}, inputs={"u": "a.y"})
+    g.add("c", "Constant", {"value": 3.0})
+    g.outputs.update({"ya": "a.y", "yb": "b.y", "yc": "c.y"})
+    return g
+
+
+def test_removing_a_block_drops_the_outputs_that_name_it_and_keeps_the_others():
+    g = _pair().remove("a")
+    assert g.outputs == {"yb": "b.y", "yc": "c.y"}
+    assert "u" not in g.nodes["b"].inputs
+
+
+def test_disconnecting_an_unconnected_port_names_it():
+    g = _pair()
+    with pytest.raises(GraphError) as err:
+        g.disconnect("c.u")
+    assert err.value.message == "c.u is not connected"
+    g.disconnect("b.u")
+    assert g.nodes["b"].inputs == {}
+
+
+def test_a_graph_input_with_a_bad_name_is_named_as_a_graph_input():
+    with pytest.raises(GraphError, match="graph input"):
+        Graph().add_input("not a name")
+
+
+# ----- input defaults ---------------------------------------------------------------------------
+@pytest.mark.parametrize("default", ["[.nan, 1.0]", "[1.0, .inf]", "[[1.0], [.nan]]"])
+def test_a_non_finite_element_anywhere_in_a_vector_default_is_refused(default, tmp_path, capsys):
+    shape = "[2, 1]" if default.startswith("[[") else "[2]"
+    f = tmp_path / "g.yaml"
+    f.write_text(
+        textwrap.dedent(f"""\
+        name: t
+        inputs:
+          v: {{dtype: float64, shape: {shape}, default: {default}}}
+        blocks:
+          g: {{type: Gain, params: {{shape: {shape}}}, inputs: {{u: inputs.v}}}}
+        outputs: {{y: g.y}}
+        """)
+    )
+    assert main(["validate", str(f)]) == 2
+    err = capsys.readouterr().err.splitlines()[0]
+    assert err.startswith(f"{f}:3:") and err.endswith("must be finite"), err
+
+
+# ----- the memory limit -------------------------------------------------------------------------
+def test_the_memory_limit_is_half_the_physical_memory_the_os_reports():
+    from cpgflow.runtime import simulator
+
+    with open("/proc/meminfo", encoding="ascii") as f:
+        total_kib = int(next(line for line in f if line.startswith("MemTotal:")).split()[1])
+    assert abs(simulator._physical_memory() - total_kib * 1024) <= os.sysconf("SC_PAGE_SIZE")
+
+
+def test_without_the_os_figure_the_memory_limit_assumes_8_gib(monkeypatch):
+    from cpgflow.runtime import simulator
+
+    def no_sysconf(name):
+        raise ValueError(name)
+
+    monkeypatch.setattr(simulator.os, "sysconf", no_sysconf)
+    assert simulator._physical_memory() == 8 * 2**30
