@@ -7,7 +7,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from cpgflow.runtime import Graph
+from cpgflow.blocks import Sum
+from cpgflow.runtime import Graph, ParameterError
+from cpgflow.runtime.cli import main
 from cpgflow.runtime.fileformat import InputSpec
 
 
@@ -62,3 +64,36 @@ def test_the_post_integrator_saturates_at_plus_and_minus_one(mode):
     assert o1.max() == 1.0 and o1[-1] == 1.0
     assert o2.min() == -1.0 and o2[-1] == -1.0
     assert np.allclose(np.diff(o1[1:6]), 2 / 9)  # s_up at p = 4: N = 9
+
+
+# ----- parameter errors: every fault in one message, each at its parameter's line ------------------
+def test_every_fault_of_a_block_s_parameters_is_in_its_one_message():
+    with pytest.raises(ParameterError) as err:
+        Sum(n=-1, weight=[1])
+    assert err.value.message == (
+        "Sum parameter 'n': Input should be greater than or equal to 1 (got -1); "
+        "Sum has no parameter 'weight' — did you mean 'weights'?"
+    )
+
+
+@pytest.mark.parametrize(
+    "file, key, line, message",
+    [
+        ("one.npy", "a.y", "6:13", "'one.npy' is a single .npy array, not a .npz recording of named arrays"),
+        ("rec.npz", "b.y", "7:12", "'rec.npz' has no array 'b.y' (it has a.y, s)"),
+        ("rec.npz", "s", "7:12", "array 's' of 'rec.npz' holds <U1 values, not numbers"),
+    ],
+)
+def test_a_replay_file_at_fault_is_reported_at_the_parameter_that_names_it(
+    file, key, line, message, tmp_path, monkeypatch, capsys
+):
+    np.save(tmp_path / "one.npy", np.zeros(3))
+    np.savez(tmp_path / "rec.npz", **{"a.y": np.zeros((3, 1))}, s=np.array(["x", "y", "z"]))
+    g = tmp_path / "g.yaml"
+    g.write_text(
+        f"name: r\nblocks:\n  src:\n    type: Replay\n    params:\n      file: {file}\n      key: {key}\n"
+        "outputs: {y: src.y}\n"
+    )
+    monkeypatch.chdir(tmp_path)
+    assert main(["validate", "g.yaml"]) == 2
+    assert capsys.readouterr().err.splitlines()[0] == f"g.yaml:{line}: block 'src': Replay: {message}"

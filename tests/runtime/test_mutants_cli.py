@@ -130,3 +130,35 @@ def test_a_zip_member_that_is_no_array_is_named(tmp_path, capsys):
     with zipfile.ZipFile(p, "w") as z:
         z.writestr("a.npy", b"\x93NUMPY\x01\x00garbage")
     assert _input_error(p, capsys).startswith(f"{p}: key 'a': cannot read its array: ")
+
+
+# ----- the run command's own lines ---------------------------------------------------------------
+def test_a_graph_input_without_default_and_without_input_says_what_to_give(capsys):
+    assert main(["run", PAIR, "-q", "--ticks", "3"]) == 2
+    _, err = lines(capsys)
+    assert (
+        err[0]
+        == "command line: graph input 'a' (float64) has no default: give --input FILE.npz with an array 'a'"
+    )
+
+
+def test_a_float_option_that_is_no_number_says_so(capsys):
+    assert main(["run", PAIR, "--ticks", "3", "--input", "x.npz", "--seconds", "abc"]) == 2
+    _, err = lines(capsys)
+    assert err[0] == "command line: --seconds abc: expected a number"
+
+
+def test_run_without_a_graph_and_without_a_main_job_says_which_entry_point_is_missing(monkeypatch, capsys):
+    monkeypatch.setattr("cpgflow.runtime.commands.main_job", lambda: None)
+    assert main(["run"]) == 2
+    _, err = lines(capsys)
+    assert err[0] == (
+        "command line: no graph given, and no main job is installed (entry point group 'cpgflow.main')"
+    )
+
+
+def test_run_help_says_what_runs_without_a_graph_and_groups_its_options(capsys):
+    assert main(["run", "--help"]) == 0
+    out = capsys.readouterr().out
+    assert "graph file; without one: the closed-loop AMOS-WD06" in " ".join(out.split())
+    assert "\nwithout a graph (main job):\n" in out
