@@ -56,8 +56,48 @@ MUTATED = ("runtime", "blocks")  # benchmarks/mutmut.cfg's source_paths, the pac
 KILLED = {1, 3, 36, -24, 24, 152, 255, -11, -9}  # mutmut's exit codes for killed, timeout, segfault
 NO_MATCH = "cpgflow.__generate_mutants_and_stats_only__"  # a mutant name that matches nothing
 
-# mutant name -> why it cannot change what any caller observes (left out of the score)
-EQUIVALENT: dict[str, str] = {}
+# mutant name -> (mutmut's hash of the mutated function when it was judged, why the mutant cannot
+# change what any caller observes). Left out of the score while the function is unchanged; after
+# an edit of the function the numbering may differ, so the entry is ignored (and reported stale).
+EQUIVALENT: dict[str, tuple[str, str]] = {
+    "cpgflow.blocks.sources.x__samples__mutmut_64": (
+        "ea572fbbfce2",
+        "astype(float) -> astype(None): numpy's None dtype is float64",
+    ),
+    "cpgflow.runtime.cli.x_build_parser__mutmut_42": (
+        "294144e7cc2c",
+        "subparsers dest 'command' -> 'COMMAND': args.command is read nowhere (set_defaults dispatches)",
+    ),
+    "cpgflow.runtime.cliargs.xǁParserǁ_get_value__mutmut_11": (
+        "cbbb1d0157f0",
+        "max(option_strings, key=len) -> max(option_strings): no option with a type has two spellings",
+    ),
+    "cpgflow.runtime.commands.x__blocks__mutmut_74": (
+        "9c1cd9413384",
+        "json.dumps(allow_nan=False) -> allow_nan=None: json tests it for truth, None is false",
+    ),
+    "cpgflow.runtime.commands.x__given__mutmut_7": (
+        "d3dead0c0991",
+        "getattr(args, dest, default) -> getattr(args, dest): every dest checked is an option of run",
+    ),
+    "cpgflow.runtime.commands.x_load_inputs__mutmut_76": (
+        "e21f439fd402",
+        "get_close_matches(n=1) -> n=3 (the default): only close[0], the best match, is used",
+    ),
+    "cpgflow.runtime.nonfinite.x_first_bad__mutmut_45": (
+        "3e9172dc3ec8",
+        "arr[idx] if idx else arr -> arr[idx]: idx is () only for a 0-d array, and arr[()] is its value",
+    ),
+    "cpgflow.runtime.nonfinite.x_first_bad_tick__mutmut_15": (
+        "5bae3ca38586",
+        "reshape(len(arr), -1) -> reshape(len(arr), -2): numpy reads any negative size as 'the rest'",
+    ),
+    "cpgflow.runtime.yamlio.xǁ_Builderǁ_size__mutmut_40": (
+        "b96a1c7ddb9a",
+        "sizing.discard(id(node)) -> discard(None): the node is memoised in sizes next, and a memoised "
+        "node returns before the recursion check",
+    ),
+}
 
 
 def stage(dest: Path) -> None:
@@ -146,9 +186,16 @@ def wilson(k: int, n: int, z: float = 1.959964) -> tuple[float, float]:
     return max(0.0, centre - half), min(1.0, centre + half)
 
 
-def report(codes: dict[str, int | None], population: int, survivors: bool) -> None:
+def equivalent(hashes: dict[str, str]) -> dict[str, str]:
+    """The entries of EQUIVALENT whose function is unchanged since they were judged: name -> why."""
+    return {m: why for m, (h, why) in EQUIVALENT.items() if hashes.get(m.partition("__mutmut_")[0]) == h}
+
+
+def report(codes: dict[str, int | None], population: int, survivors: bool, hashes: dict[str, str]) -> None:
     """killed / total with its interval per package, per module and in all."""
-    scored = {m: c for m, c in codes.items() if m not in EQUIVALENT and c is not None}
+    same = equivalent(hashes)
+    stale = sorted(m for m in EQUIVALENT if m not in same and m in codes)
+    scored = {m: c for m, c in codes.items() if m not in same and c is not None}
     groups: dict[str, list[bool]] = collections.defaultdict(list)
     for name, code in scored.items():
         mod = module_of(name)
@@ -156,7 +203,7 @@ def report(codes: dict[str, int | None], population: int, survivors: bool) -> No
         groups["  " + mod].append(code in KILLED)
         groups["all"].append(code in KILLED)
     print(f"\npopulation {population} mutants; scored {len(scored)}", end="")
-    left = sum(1 for m in codes if m in EQUIVALENT)
+    left = sum(1 for m in codes if m in same)
     print(f" ({left} equivalent left out)" if left else "")
     print(f"{'':34} {'killed':>7} {'n':>5} {'score':>7}  95 % Wilson interval")
     order = sorted(groups, key=lambda g: (g == "all", g.strip().split("/")[0], g.startswith("  "), g))
@@ -168,8 +215,10 @@ def report(codes: dict[str, int | None], population: int, survivors: bool) -> No
         for name, code in sorted(scored.items()):
             if code not in KILLED:
                 print(f"  survived ({code}) {name}")
-    for name in sorted(m for m in codes if m in EQUIVALENT):
-        print(f"  equivalent {name}: {EQUIVALENT[name]}")
+    for name in sorted(m for m in codes if m in same):
+        print(f"  equivalent {name}: {same[name]}")
+    for name in stale:
+        print(f"  stale EQUIVALENT entry (its function changed; scored): {name}")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -229,7 +278,7 @@ def main(argv: list[str] | None = None) -> int:
         population = len(codes)
         if args.only:
             codes = {m: c for m, c in codes.items() if module_of(m) in args.only}
-    report(codes, population, args.survivors)
+    report(codes, population, args.survivors, function_hashes(args.stage))
     print(f"wall time {time.perf_counter() - start:.0f} s")
     return 0
 

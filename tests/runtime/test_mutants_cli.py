@@ -162,3 +162,18 @@ def test_run_help_says_what_runs_without_a_graph_and_groups_its_options(capsys):
     out = capsys.readouterr().out
     assert "graph file; without one: the closed-loop AMOS-WD06" in " ".join(out.split())
     assert "\nwithout a graph (main job):\n" in out
+
+
+@pytest.mark.parametrize(
+    "filename, expected",
+    [(None, "No space left on device"), ("out/r.npz", "out/r.npz: No space left on device")],
+)
+def test_an_os_error_is_one_line_naming_the_file_when_it_has_one(filename, expected, monkeypatch, capsys):
+    import errno
+
+    def full_disk():
+        raise OSError(errno.ENOSPC, "No space left on device", filename)
+
+    monkeypatch.setattr("cpgflow.runtime.fileformat.json_schema", full_disk)
+    assert main(["schema"]) == 2
+    assert capsys.readouterr().err == expected + "\n"
