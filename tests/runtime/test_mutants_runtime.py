@@ -114,3 +114,42 @@ def test_without_the_os_figure_the_memory_limit_assumes_8_gib(monkeypatch):
 
     monkeypatch.setattr(simulator.os, "sysconf", no_sysconf)
     assert simulator._physical_memory() == 8 * 2**30
+
+
+# ----- subgraphs added in code are saved as references to their files ------------------------------
+def test_a_subgraph_added_by_path_or_as_a_loaded_graph_is_saved_as_its_file(tmp_path):
+    from conftest import GRAPHS
+
+    pair = GRAPHS / "valid" / "sum_pair.yaml"
+    g = Graph()
+    g.add("one", "Constant", {"value": 1.0})
+    g.add_subgraph("by_path", str(pair), inputs={"a": "one.y", "b": "one.y"})
+    g.add_subgraph("loaded", Graph.load(pair), inputs={"a": "by_path.y", "b": "one.y"})
+    g.outputs["y"] = "loaded.y"
+    g.save(tmp_path / "top.yaml")
+    saved = Graph.load(tmp_path / "top.yaml")
+    assert saved.nodes["by_path"].graph_file == str(pair)
+    assert saved.nodes["loaded"].graph_file == str(pair)
+    saved.probe("loaded.y")
+    assert saved.build().run(2)["loaded.y"][:, 0].tolist() == [3.0, 3.0]  # (1 + 1) + 1
+
+
+# ----- --allow-import takes several modules -------------------------------------------------------
+def test_allow_import_is_repeatable_and_each_module_is_importable(tmp_path, monkeypatch, capsys):
+    for mod, k in (("mut_lib_a", 2.0), ("mut_lib_b", 3.0)):
+        (tmp_path / f"{mod}.py").write_text(
+            "from cpgflow.blocks.arithmetic import Gain\n\n\n"
+            f"class Times(Gain):\n    def output(self, u):\n        return {k} * u\n"
+        )
+    (tmp_path / "g.yaml").write_text(
+        "blocks:\n  c: {type: Constant, params: {value: 1.0}}\n"
+        "  a: {type: 'mut_lib_a:Times', inputs: {u: c.y}}\n"
+        "  b: {type: 'mut_lib_b:Times', inputs: {u: a.y}}\n"
+        "outputs: {y: b.y}\n"
+    )
+    monkeypatch.setenv("PYTHONPATH", str(tmp_path))
+    monkeypatch.syspath_prepend(str(tmp_path))
+    monkeypatch.setattr("cpgflow.runtime.registry._ALLOWED", set())  # trust lasts for the process
+    g = str(tmp_path / "g.yaml")
+    assert main(["validate", g, "--allow-import", "mut_lib_a", "--allow-import", "mut_lib_b"]) == 0
+    assert capsys.readouterr().out.startswith(f"{g}: ok (3 blocks")
