@@ -105,12 +105,12 @@ class Parser(argparse.ArgumentParser):
         kwargs.setdefault("allow_abbrev", False)
         super().__init__(*args, **kwargs)
 
-    def _get_value(self, action: argparse.Action, arg_string: str):  # type: ignore[override]
+    def _get_value(self, action: argparse.Action, arg_string: str):
         try:
             return super()._get_value(action, arg_string)
         except argparse.ArgumentError as exc:
             name = max(action.option_strings, key=len) if action.option_strings else action.dest
             raise CommandLineError(f"{name} {arg_string}: {exc.message}", self.prog) from None
 
-    def error(self, message: str):  # type: ignore[override]
+    def error(self, message: str):  # NoReturn: it raises
         raise CommandLineError(re.sub(r"^argument (\S+?)(/\S+)?: ", r"\1: ", message), self.prog)

@@ -303,7 +303,8 @@ class Graph:
     def _member_chain(self, path: str) -> list[tuple[str, Node]]:
         """The nodes on the way to the member at dotted ``path``, outermost first."""
         chain: list[tuple[str, Node]] = []
-        graph, walked = self, []
+        graph: Graph = self
+        walked: list[str] = []
         for name in path.split("."):
             if chain and not chain[-1][1].is_subgraph:
                 raise ParameterError(f"'{'.'.join(walked)}' is a block, not a subgraph (in '{path}')")
@@ -592,7 +593,8 @@ def _document_path(loc: tuple, data: Any) -> tuple:
     """A pydantic error location as a path into the document: pydantic puts union and model tags
     ('InputSpec', 'none', '[key]') among the keys; a key the document really has is kept, even
     one named 'none'."""
-    path, node = [], data
+    path: list[Any] = []
+    node = data
     for part in loc:
         if isinstance(node, dict) and part in node:
             node = node[part]

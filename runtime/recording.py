@@ -148,7 +148,7 @@ class Recording(Mapping[str, np.ndarray]):
     @classmethod
     def _load_partial(cls, folder: Path) -> Recording:
         chunks = sorted(folder.glob("chunk-*.npz"))
-        parts = []
+        parts: list[Recording] = []
         for c in chunks:
             part = cls._load_file(c)
             if parts and (not part.ticks or part.t[0] != parts[-1].t[-1] + 1):

@@ -21,6 +21,7 @@ import importlib
 import os
 import re
 import sys
+from typing import Any
 
 from .block import Block
 from .errors import GraphError
@@ -124,7 +125,7 @@ def resolve(type_name: str) -> type[Block]:
                 f"cannot import module '{module_name}' for block type '{type_name}': "
                 f"{type(exc).__name__}: {exc}"
             ) from None
-        cls = module
+        cls: Any = module
         for part in attr.split("."):
             cls = getattr(cls, part, None)
         if cls is None:

@@ -41,7 +41,7 @@ MAX_NODES = 2_000_000
 MAX_ALIAS_NODES = 100_000
 
 _MERGE = "tag:yaml.org,2002:merge"
-_PLAIN_TAGS = {
+_PLAIN_TAGS: dict[type, set[str]] = {
     yaml.MappingNode: {"tag:yaml.org,2002:map", "tag:yaml.org,2002:set"},
     yaml.SequenceNode: {"tag:yaml.org,2002:seq", "tag:yaml.org,2002:omap", "tag:yaml.org,2002:pairs"},
 }
@@ -100,7 +100,7 @@ class _Alias(yaml.Node):
 try:  # libyaml's scanner and parser: fast, and linear in the nesting (pyyaml's flow scanner is not)
     from yaml._yaml import CParser as _Parser
 
-    class _Base(Composer, _Parser, SafeConstructor, Resolver):  # type: ignore[misc]
+    class _Base(Composer, _Parser, SafeConstructor, Resolver):
         def __init__(self, stream: str):
             _Parser.__init__(self, stream)
             SafeConstructor.__init__(self)
@@ -123,10 +123,10 @@ class _Loader(_Base):
 
     def compose_node(self, parent, index):
         if self.check_event(yaml.AliasEvent):
-            event = self.peek_event()
-            target = super().compose_node(parent, index)
+            event: Any = self.peek_event()
+            target: Any = super().compose_node(parent, index)
             return _Alias(target, event.anchor, event.start_mark)
-        event = self.peek_event()
+        event = self.peek_event()  # Any, as above
         nests = isinstance(event, (yaml.SequenceStartEvent, yaml.MappingStartEvent))
         if nests:
             self.depth += 1
@@ -182,6 +182,7 @@ class _Builder:
         try:
             if isinstance(node, yaml.SequenceNode):
                 return [self.build(v, path + (i,)) for i, v in enumerate(node.value)]
+            assert isinstance(node, yaml.MappingNode)
             return self._mapping(node, path)
         finally:
             self.active.discard(id(node))
@@ -380,7 +381,7 @@ def load_yaml(text: str, file: str) -> tuple[Any, Positions]:
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         where = Location(file, mark.line + 1, mark.column + 1) if mark else Location(file)
-        problem = exc.problem or exc.context
+        problem = exc.problem or exc.context or "unreadable"
         if problem == "exceeded maximum nesting depth":  # libyaml's own limit (1,000) came first
             problem = f"nested more than {MAX_DEPTH} levels deep (the limit, yamlio.MAX_DEPTH)"
             raise GraphError(problem, where) from None
@@ -388,7 +389,7 @@ def load_yaml(text: str, file: str) -> tuple[Any, Positions]:
             exc = _python_error(text) or exc
             mark = exc.problem_mark or exc.context_mark
             where = Location(file, mark.line + 1, mark.column + 1) if mark else Location(file)
-            problem = exc.problem or exc.context
+            problem = exc.problem or exc.context or "unreadable"
         if mark is not None and "tab" not in problem and _char_at(text, mark.line, mark.column) == "\t":
             problem += " (a tab: YAML indents with spaces)"
         raise GraphError(f"invalid YAML: {problem}", where) from None
