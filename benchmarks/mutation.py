@@ -17,6 +17,9 @@ exactly those (``mutmut run --max-children JOBS NAME...``) and prints killed / N
 Wilson interval per package (runtime/, blocks/) and in all, the population size and the wall
 time. The full run (every mutant) is the same command without ``--sample``; ``--only FILE...``
 restricts it to some source files. ``--report-only`` prints the score of the last run again,
+``--seed 0 1`` draws one sample per seed and runs them in one go (the stats once), each scored
+on its own. ``--keep-kills`` runs again only what the last run of a seed did not kill (kills in
+functions whose source changed are run again too): the tests only grew, so a kill stays a kill.
 ``--survivors`` lists the mutants not killed (``mutmut show NAME`` in STAGE prints a diff).
 
 mutmut names a mutant by its file's path and the tests import ``cpgflow.blocks.selector``, not
@@ -91,6 +94,10 @@ EQUIVALENT: dict[str, tuple[str, str]] = {
     "cpgflow.runtime.nonfinite.x_first_bad_tick__mutmut_15": (
         "5bae3ca38586",
         "reshape(len(arr), -1) -> reshape(len(arr), -2): numpy reads any negative size as 'the rest'",
+    ),
+    "cpgflow.runtime.recording.xǁRecordingǁconcat__mutmut_8": (
+        "141ca444cb59",
+        "np.zeros(0, np.int64) -> np.zeros(0, None): Recording() converts t to int64 itself",
     ),
     "cpgflow.runtime.yamlio.xǁ_Builderǁ_size__mutmut_40": (
         "b96a1c7ddb9a",
@@ -226,7 +233,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--stage", type=Path, default=Path("/tmp/cpgflow-mutation"), help="staging folder")
     ap.add_argument("--only", nargs="*", default=[], help="source files to mutate, e.g. blocks/selector.py")
     ap.add_argument("--sample", type=int, help="run a uniform random sample of this many mutants")
-    ap.add_argument("--seed", type=int, default=0, help="seed of the sample")
+    ap.add_argument("--seed", type=int, nargs="+", default=[0], help="seeds of the samples (one each)")
     ap.add_argument(
         "--keep-kills",
         action="store_true",
@@ -256,18 +263,25 @@ def main(argv: list[str] | None = None) -> int:
         codes = generate(args.stage, args.jobs)
         population = len(codes)
         t_generate = time.perf_counter() - start
-        chosen = random.Random(args.seed).sample(sorted(codes), min(args.sample, population))
-        sample_file.write_text(json.dumps({"seed": args.seed, "mutants": chosen}), encoding="utf-8")
         hashes = function_hashes(args.stage)
-        kept = kept_kills(args.results / f"seed{args.seed}.json", chosen, hashes) if args.keep_kills else {}
-        todo = [m for m in chosen if m not in kept]
-        if todo:
+        chosen = {s: random.Random(s).sample(sorted(codes), min(args.sample, population)) for s in args.seed}
+        kept: dict[str, int] = {}
+        if args.keep_kills:
+            for s, names in chosen.items():
+                kept.update(kept_kills(args.results / f"seed{s}.json", names, hashes))
+        todo = sorted({m for names in chosen.values() for m in names} - set(kept))
+        if todo:  # one run for every seed: the stats are collected once
             mutmut(args.stage, "run", "--max-children", str(args.jobs), *todo)
-        codes = {**exit_codes(args.stage), **kept}
-        codes = {m: codes[m] for m in chosen}
-        save_results(args.results, args.seed, population, codes, hashes)
-        print(f"\nsample of {len(chosen)} (seed {args.seed}); mutants and stats in {t_generate:.0f} s;")
-        print(f"{len(kept)} kills kept from the last run of this seed, {len(todo)} mutants run")
+        now = {**exit_codes(args.stage), **kept}
+        print(f"\nmutants and stats in {t_generate:.0f} s; {len(kept)} kills kept, {len(todo)} mutants run")
+        for s, names in chosen.items():
+            codes = {m: now[m] for m in names}
+            sample_file.write_text(json.dumps({"seed": s, "mutants": names}), encoding="utf-8")
+            save_results(args.results, s, population, codes, hashes)
+            print(f"\n== sample of {len(names)} mutants, seed {s}")
+            report(codes, population, args.survivors, hashes)
+        print(f"wall time {time.perf_counter() - start:.0f} s")
+        return 0
     else:
         stage(args.stage)
         names = [f"cpgflow.{Path(f).with_suffix('').as_posix().replace('/', '.')}.*" for f in args.only]

@@ -177,3 +177,10 @@ def test_an_os_error_is_one_line_naming_the_file_when_it_has_one(filename, expec
     monkeypatch.setattr("cpgflow.runtime.fileformat.json_schema", full_disk)
     assert main(["schema"]) == 2
     assert capsys.readouterr().err == expected + "\n"
+
+
+@pytest.mark.parametrize("shape", [(3, 4, 5), (2,)], ids=["wrong shape", "too short"])
+def test_an_input_array_of_the_wrong_shape_is_reported_in_the_input_file(shape, tmp_path, capsys):
+    p = tmp_path / "in.npz"
+    np.savez(p, a=np.zeros(shape), b=np.zeros(3))
+    assert _input_error(p, capsys) == f"{p}: graph input 'a': expected shape (3, 1) or (3,), got {shape}"

@@ -153,3 +153,41 @@ def test_allow_import_is_repeatable_and_each_module_is_importable(tmp_path, monk
     g = str(tmp_path / "g.yaml")
     assert main(["validate", g, "--allow-import", "mut_lib_a", "--allow-import", "mut_lib_b"]) == 0
     assert capsys.readouterr().out.startswith(f"{g}: ok (3 blocks")
+
+
+# ----- paths into a graph -----------------------------------------------------------------------
+def test_a_path_to_a_missing_block_with_no_close_name_lists_the_blocks_at_the_blocks_line():
+    from conftest import GRAPHS
+
+    from cpgflow.runtime import check_paths
+
+    loop = GRAPHS / "valid" / "loop.yaml"  # its `blocks:` key is on line 4
+    with pytest.raises(GraphError) as err:
+        check_paths(Graph.load(loop), ports=["zzz.y"])
+    assert (
+        err.value.message
+        == "'zzz.y': graph 'loop' has no block 'zzz' (blocks: drive, sum, neuron, delay, gain)"
+    )
+    assert str(err.value.where) == f"{loop}:4:1"
+
+
+# ----- a recording that cannot be joined names its file -------------------------------------------
+def test_a_failure_to_write_the_joined_recording_names_it_and_keeps_the_chunks(tmp_path, monkeypatch):
+    from cpgflow.runtime import OutputError, recording
+
+    path = tmp_path / "r.npz"
+    w = RecordingWriter(path, flush_seconds=0.0)
+    w.write(_ticks(0, 4))
+    real = recording.write_atomic
+
+    def full_disk(target, data):
+        if target == path:
+            raise OutputError("no space left on device", target, 28)
+        return real(target, data)
+
+    monkeypatch.setattr(recording, "write_atomic", full_disk)
+    with pytest.raises(OutputError) as err:
+        w.close()
+    assert (err.value.filename, err.value.errno) == (str(path), 28)
+    assert err.value.message.startswith("no space left on device; the 4 ticks written before are kept in")
+    assert Recording.load(path).t.tolist() == [0, 1, 2, 3]  # the chunks are still there
