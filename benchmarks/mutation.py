@@ -12,7 +12,8 @@ A sampled score (what the README quotes; ~6,000 mutants take many hours on two c
 generates every mutant and mutmut's test-coverage stats once (``mutmut run`` with a name that
 matches no mutant: mutmut mutates every file and runs the suite under its trampolines, saves both,
 then stops at its "nothing matches" check), lists every mutant from mutmut's meta files (the
-population), draws a uniform sample of N with ``random.Random(SEED)`` from the sorted names, runs
+population), draws a uniform sample of N (the N smallest of sha256("SEED:NAME"), stable when other
+code changes), runs
 exactly those (``mutmut run --max-children JOBS NAME...``) and prints killed / N with a 95 %
 Wilson interval per package (runtime/, blocks/) and in all, the population size and the wall
 time. The full run (every mutant) is the same command without ``--sample``; ``--only FILE...``
@@ -20,7 +21,8 @@ restricts it to some source files. ``--report-only`` prints the score of the las
 ``--seed 0 1`` draws one sample per seed and runs them in one go (the stats once), each scored
 on its own. ``--keep-kills`` runs again only what the last run of a seed did not kill (kills in
 functions whose source changed are run again too): the tests only grew, so a kill stays a kill.
-``--survivors`` lists the mutants not killed (``mutmut show NAME`` in STAGE prints a diff).
+``--sample-from RESULTS.json`` runs the sample of an earlier run again (its mutants that still
+exist). ``--survivors`` lists the mutants not killed (``mutmut show NAME`` in STAGE prints a diff).
 
 mutmut names a mutant by its file's path and the tests import ``cpgflow.blocks.selector``, not
 ``blocks.selector`` (the folders are mapped onto the namespace only by the installation). So the
@@ -42,15 +44,16 @@ from __future__ import annotations
 
 import argparse
 import collections
+import hashlib
 import json
 import math
 import os
-import random
 import shutil
 import signal
 import subprocess
 import sys
 import time
+from collections.abc import Iterable
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -149,6 +152,14 @@ def generate(stage_dir: Path, jobs: int) -> dict[str, int | None]:
     return codes
 
 
+def draw(names: Iterable[str], n: int, seed: int) -> list[str]:
+    """A uniform random sample of ``n`` names: the ``n`` smallest keyed hashes. A name keeps its key
+    when other code changes, so a seed draws the same mutants again wherever their code is as it
+    was (``random.sample`` over the sorted names would shift with every mutant added elsewhere)."""
+    key = lambda m: hashlib.sha256(f"{seed}:{m}".encode()).digest()  # noqa: E731
+    return sorted(sorted(names, key=key)[:n])
+
+
 def function_hashes(stage_dir: Path) -> dict[str, str]:
     """mutated function -> mutmut's hash of its source, from its stats."""
     stats = json.loads((stage_dir / "mutants" / "mutmut-stats.json").read_text(encoding="utf-8"))
@@ -242,6 +253,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument(
         "--results", type=Path, default=Path("/tmp/cpgflow-mutation-results"), help="sample results"
     )
+    ap.add_argument("--sample-from", type=Path, help="run the sample of this results file again")
     ap.add_argument("--jobs", type=int, default=2, help="mutmut's --max-children")
     ap.add_argument("--report-only", action="store_true", help="print the score of the last run")
     ap.add_argument("--survivors", action="store_true", help="list the surviving mutants")
@@ -258,17 +270,25 @@ def main(argv: list[str] | None = None) -> int:
             kept = json.loads(last.read_text(encoding="utf-8"))["codes"] if last.is_file() else {}
             codes = {m: kept.get(m) if codes[m] is None else codes[m] for m in sample["mutants"]}
             save_results(args.results, sample["seed"], population, codes, function_hashes(args.stage))
-    elif args.sample:
+    elif args.sample or args.sample_from:
         stage(args.stage)
         codes = generate(args.stage, args.jobs)
         population = len(codes)
         t_generate = time.perf_counter() - start
         hashes = function_hashes(args.stage)
-        chosen = {s: random.Random(s).sample(sorted(codes), min(args.sample, population)) for s in args.seed}
+        if args.sample_from:  # the mutants of an earlier sample that still exist
+            last = json.loads(args.sample_from.read_text(encoding="utf-8"))
+            names = [m for m in last["codes"] if m in codes]
+            gone = len(last["codes"]) - len(names)
+            print(f"{gone} mutants of {args.sample_from} are gone (their code changed)")
+            chosen = {last["seed"]: names}
+        else:
+            chosen = {s: draw(codes, args.sample, s) for s in args.seed}
         kept: dict[str, int] = {}
         if args.keep_kills:
             for s, names in chosen.items():
-                kept.update(kept_kills(args.results / f"seed{s}.json", names, hashes))
+                last_run = args.sample_from or args.results / f"seed{s}.json"
+                kept.update(kept_kills(last_run, names, hashes))
         todo = sorted({m for names in chosen.values() for m in names} - set(kept))
         if todo:  # one run for every seed: the stats are collected once
             mutmut(args.stage, "run", "--max-children", str(args.jobs), *todo)
