@@ -244,7 +244,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--stage", type=Path, default=Path("/tmp/cpgflow-mutation"), help="staging folder")
     ap.add_argument("--only", nargs="*", default=[], help="source files to mutate, e.g. blocks/selector.py")
     ap.add_argument("--sample", type=int, help="run a uniform random sample of this many mutants")
-    ap.add_argument("--seed", type=int, nargs="+", default=[0], help="seeds of the samples (one each)")
+    ap.add_argument("--seed", type=int, nargs="*", default=[0], help="seeds of the samples (one each)")
     ap.add_argument(
         "--keep-kills",
         action="store_true",
@@ -253,7 +253,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument(
         "--results", type=Path, default=Path("/tmp/cpgflow-mutation-results"), help="sample results"
     )
-    ap.add_argument("--sample-from", type=Path, help="run the sample of this results file again")
+    ap.add_argument("--sample-from", type=Path, help="also run the sample of this results file again")
     ap.add_argument("--jobs", type=int, default=2, help="mutmut's --max-children")
     ap.add_argument("--report-only", action="store_true", help="print the score of the last run")
     ap.add_argument("--survivors", action="store_true", help="list the surviving mutants")
@@ -276,29 +276,31 @@ def main(argv: list[str] | None = None) -> int:
         population = len(codes)
         t_generate = time.perf_counter() - start
         hashes = function_hashes(args.stage)
+        seeds = args.seed if args.sample else []
+        chosen: dict[str, list[str]] = {f"seed {s}": draw(codes, args.sample, s) for s in seeds}
         if args.sample_from:  # the mutants of an earlier sample that still exist
             last = json.loads(args.sample_from.read_text(encoding="utf-8"))
             names = [m for m in last["codes"] if m in codes]
             gone = len(last["codes"]) - len(names)
             print(f"{gone} mutants of {args.sample_from} are gone (their code changed)")
-            chosen = {last["seed"]: names}
-        else:
-            chosen = {s: draw(codes, args.sample, s) for s in args.seed}
+            chosen[f"the sample of {args.sample_from}"] = names
         kept: dict[str, int] = {}
         if args.keep_kills:
-            for s, names in chosen.items():
-                last_run = args.sample_from or args.results / f"seed{s}.json"
+            for label, names in chosen.items():
+                again = label.startswith("the sample of")
+                last_run = args.sample_from if again else args.results / f"{label.replace(' ', '')}.json"
                 kept.update(kept_kills(last_run, names, hashes))
         todo = sorted({m for names in chosen.values() for m in names} - set(kept))
         if todo:  # one run for every seed: the stats are collected once
             mutmut(args.stage, "run", "--max-children", str(args.jobs), *todo)
         now = {**exit_codes(args.stage), **kept}
         print(f"\nmutants and stats in {t_generate:.0f} s; {len(kept)} kills kept, {len(todo)} mutants run")
-        for s, names in chosen.items():
+        for label, names in chosen.items():
             codes = {m: now[m] for m in names}
-            sample_file.write_text(json.dumps({"seed": s, "mutants": names}), encoding="utf-8")
-            save_results(args.results, s, population, codes, hashes)
-            print(f"\n== sample of {len(names)} mutants, seed {s}")
+            seed = int(label.split()[1]) if label.startswith("seed ") else -1  # -1: --sample-from
+            sample_file.write_text(json.dumps({"seed": seed, "mutants": names}), encoding="utf-8")
+            save_results(args.results, seed, population, codes, hashes)
+            print(f"\n== {label}: {len(names)} mutants")
             report(codes, population, args.survivors, hashes)
         print(f"wall time {time.perf_counter() - start:.0f} s")
         return 0
