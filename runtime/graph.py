@@ -2,7 +2,8 @@
 
 A :class:`Graph` is a model, not a simulator (after Nengo): editing it is cheap and checked,
 ``build()`` compiles it into a :class:`~cpgflow.runtime.simulator.Simulator`. It round-trips with
-YAML: ``Graph.load(path).save(path2)`` writes the same graph back.
+YAML: ``Graph.load(path).save(path2)`` writes the same graph back, and a loaded graph edited in
+code is saved with the comments, key order and layout of its file (see :mod:`.roundtrip`).
 """
 
 from __future__ import annotations
@@ -10,6 +11,7 @@ from __future__ import annotations
 import copy
 import difflib
 import re
+import warnings
 from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any, Literal
@@ -24,8 +26,9 @@ from .flatten import FlatGraph, flatten
 from .nodes import ALL, Node, parse_ref, source_block
 from .plugins import find_graph, is_shipped
 from .registry import resolve, type_path
+from .roundtrip import CannotKeepComments, CommentsLostWarning, Origin, digest, edited_text
 from .simulator import Simulator
-from .yamlio import Positions, dump_yaml, load_yaml, load_yaml_file
+from .yamlio import Positions, dump_yaml, load_yaml, read_text
 
 #: the names an included graph file (``graph:``, ``extends:``) may have
 GRAPH_SUFFIXES = (".yaml", ".yml")
@@ -44,6 +47,7 @@ class Graph:
         self.probes: list[str] = []
         self.source: Path | None = None
         self.pos: Positions | None = None
+        self.origin: Origin | None = None  # the text it was loaded from: a save keeps its comments
 
     # ----- loading ----------------------------------------------------------------------------
     @classmethod
@@ -54,18 +58,26 @@ class Graph:
         p = Path(path)
         if not p.exists() and not p.is_absolute():
             p = find_graph(p) or p
-        data, pos = load_yaml_file(p)
-        return cls.from_data(data, pos, p)
+        text = read_text(p)
+        data, pos = load_yaml(text, str(p))
+        return cls.from_data(data, pos, p, text=text)
 
     @classmethod
     def from_yaml(cls, text: str, file: str = "<string>", base: Path | None = None) -> Graph:
         data, pos = load_yaml(text, file)
-        return cls.from_data(data, pos, (base or Path.cwd()) / file)
+        return cls.from_data(data, pos, (base or Path.cwd()) / file, text=text)
 
     @classmethod
     def from_data(
-        cls, data: Any, pos: Positions, path: Path, _stack: tuple = (), _session: _Loading | None = None
+        cls,
+        data: Any,
+        pos: Positions,
+        path: Path,
+        _stack: tuple = (),
+        _session: _Loading | None = None,
+        text: str | None = None,
     ) -> Graph:
+        """The graph of a parsed file; with its ``text``, a save keeps the file's comments."""
         if data is None:
             raise GraphError("the graph file has no blocks (it is empty or holds only comments)", pos.at(()))
         if not isinstance(data, dict):
@@ -83,6 +95,7 @@ class Graph:
             g = _load_graph_file(spec.extends, path, pos.at(("extends",)), stack, session)
             g.name, g.doc = spec.name or g.name, spec.doc or g.doc
             g.dt = spec.dt if spec.dt is not None else g.dt
+            base_blocks, base_probes = frozenset(g.nodes), tuple(g.probes)
             for i, name in enumerate(spec.remove):
                 if name not in g.nodes:
                     raise GraphError(
@@ -125,6 +138,12 @@ class Graph:
             g.nodes[name] = node
         g.outputs.update(spec.outputs)
         g.probes += [p for p in spec.probes if p not in g.probes]
+        g.origin = None
+        if text is not None:
+            if spec.extends is None:
+                g.origin = Origin(text, g.to_dict())
+            else:
+                g.origin = Origin(text, g.to_dict(), spec.extends, base_blocks, base_probes)
         return g
 
     # ----- editing ----------------------------------------------------------------------------
@@ -434,7 +453,17 @@ class Graph:
         return dump_yaml(self.to_dict())
 
     def save(self, path: str | Path) -> None:
-        """Write the graph as YAML, atomically. Subgraphs stay references to their files."""
+        """Write the graph as YAML, atomically. Subgraphs stay references to their files.
+
+        A graph loaded from a file is written as that file with the edits made since: every
+        comment, the key order and the layout are kept, changed values are replaced in place,
+        new entries appended at the end of their mapping, removed ones deleted (see
+        :mod:`.roundtrip`). The text it starts from is the one loaded, so a change of the file
+        on disk since does not leak in; saving over the file itself when it changed on disk
+        since it was loaded is a :class:`GraphError` (it would overwrite that change). Where
+        the edits cannot be written into the file (a variant removing a probe of its base), the
+        plain dump is written, with a :class:`CommentsLostWarning`. A graph built in code is
+        written as the plain dump (:meth:`to_yaml`)."""
         path = Path(path)
         for node in self.nodes.values():
             if node.is_subgraph and node.graph_file is None:
@@ -454,8 +483,43 @@ class Graph:
                     ):
                         continue  # a shipped graph: its bare name is found from anywhere
                     node.graph_file = _relpath(src, path.parent)
-        write_atomic(path, self.to_yaml())
-        self.source = path
+        origin = self._saved_origin(path)
+        write_atomic(path, origin.text)
+        self.source, self.origin = path, origin
+
+    def _saved_origin(self, path: Path) -> Origin:
+        """The text to save at ``path`` (and what it is the origin of, once saved)."""
+        plain = Origin(self.to_yaml(), self.to_dict())
+        origin = self.origin
+        if origin is None:
+            return plain
+        if self.source is not None and _same_file(self.source, path):
+            try:
+                changed = digest(read_text(path)) != origin.digest
+            except GraphError:
+                changed = False  # gone or unreadable: nothing there to overwrite by mistake
+            if changed:
+                raise GraphError(
+                    f"'{path}' changed on disk since it was loaded: saving would overwrite that change "
+                    f"(load it again and redo the edits, or save to another file)"
+                )
+        extends = None
+        if origin.extends is not None:
+            extends = _moved_reference(origin.extends, self.source, path)
+        try:
+            text = edited_text(origin, plain.data, extends)
+            again = Graph.from_data(*load_yaml(text, str(path)), path)
+            if again.to_dict() != plain.data:
+                raise CannotKeepComments("with the edits written in, the file would not load as this graph")
+        except (CannotKeepComments, GraphError) as exc:
+            warnings.warn(
+                CommentsLostWarning(f"{path}: written without the comments of {self.source}: {exc}"),
+                stacklevel=3,
+            )
+            return plain
+        if origin.extends is None:
+            return Origin(text, plain.data)
+        return Origin(text, plain.data, extends, origin.base_blocks, origin.base_probes)
 
     # ----- running ----------------------------------------------------------------------------
     def validate(self) -> FlatGraph:
@@ -482,6 +546,26 @@ class Graph:
 
     def __repr__(self) -> str:
         return f"Graph({self.label!r}, {len(self.nodes)} blocks)"
+
+
+def _same_file(a: Path, b: Path) -> bool:
+    try:
+        return Path(a).resolve() == Path(b).resolve()
+    except OSError:  # pragma: no cover - a symlink loop
+        return False
+
+
+def _moved_reference(file: str, including: Path | None, saved: Path) -> str:
+    """How a file saved at ``saved`` names the graph file that ``including`` named ``file``: a
+    shipped graph by its bare name, another file by its path relative to the new place."""
+    if including is None:
+        return file
+    for cand in (including.parent / file, find_graph(file)):
+        if cand is not None and cand.exists():
+            if is_shipped(cand, file) and not (saved.parent / file).exists():
+                return file
+            return _relpath(cand, saved.parent)
+    return file
 
 
 def _relpath(target: Path, base: Path) -> str:
@@ -546,7 +630,7 @@ class _Loading:
 
     def __init__(self) -> None:
         self.blocks = 0
-        self.parsed: dict[Path, tuple[Any, Positions]] = {}
+        self.parsed: dict[Path, tuple[Any, Positions, str]] = {}
 
     def count(self, where: Location | None) -> None:
         from .flatten import MAX_BLOCKS
@@ -559,10 +643,12 @@ class _Loading:
                 where,
             )
 
-    def parse(self, file: Path, where: Location | None) -> tuple[Any, Positions]:
+    def parse(self, file: Path, where: Location | None) -> tuple[Any, Positions, str]:
+        """The data, positions and text of ``file``."""
         key = file.resolve()
         if key not in self.parsed:
-            self.parsed[key] = load_yaml_file(file, where=where)
+            text = read_text(file, where=where)
+            self.parsed[key] = (*load_yaml(text, str(file)), text)
         return self.parsed[key]  # read only: from_data copies what it keeps
 
 
@@ -582,8 +668,8 @@ def _load_graph_file(
             if cand.resolve() in stack:
                 chain = " -> ".join(p.name for p in stack + (cand.resolve(),))
                 raise GraphError(f"graph include cycle: {chain}", where)
-            data, pos = session.parse(cand, where)
-            return Graph.from_data(data, pos, cand, stack, session)
+            data, pos, text = session.parse(cand, where)
+            return Graph.from_data(data, pos, cand, stack, session, text)
     raise GraphError(
         f"graph file '{file}' not found (looked in {including.parent} and the shipped graphs)", where
     )
