@@ -97,3 +97,38 @@ def test_a_replay_file_at_fault_is_reported_at_the_parameter_that_names_it(
     monkeypatch.chdir(tmp_path)
     assert main(["validate", "g.yaml"]) == 2
     assert capsys.readouterr().err.splitlines()[0] == f"g.yaml:{line}: block 'src': Replay: {message}"
+
+
+# ----- Replay of a recording, per instance --------------------------------------------------------
+def test_a_recording_of_one_instance_replays_to_every_instance_of_a_batch(tmp_path):
+    rec = np.arange(4.0)[:, None] * 10  # (T, 1): tick t holds 10 t
+    np.savez(tmp_path / "r.npz", **{"a.y": rec})
+    g = Graph()
+    g.add("src", "Replay", {"file": str(tmp_path / "r.npz"), "key": "a.y"})
+    y = _run(g, "src.y", 4, 3, "batched")
+    expected = [[10 * t for _ in range(3)] for t in range(4)]
+    assert y.tolist() == expected
+
+
+# ----- joint mapping (spec §5): q = lo + (m + 1)/2 (hi - lo), windows of AMOS II in degrees -------
+# legs R1 R2 R3 L1 L2 L3; per leg TC (front 0..50, middle -30..20, hind -60..-10), CTr 45..75,
+# FTi -130..-120
+LO = [0, 45, -130, -30, 45, -130, -60, 45, -130] * 2
+HI = [50, 75, -120, 20, 75, -120, -10, 75, -120] * 2
+
+
+@pytest.mark.parametrize(
+    "command, degrees", [(-1.0, LO), (1.0, HI), (0.0, [(a + b) / 2 for a, b in zip(LO, HI)])]
+)
+def test_joint_mapping_puts_commands_minus_one_and_plus_one_on_the_window_ends(command, degrees, mode):
+    batch = 1 if mode == "single" else 2
+    g = Graph()
+    g.inputs["m"] = InputSpec(dtype="float64", shape=[18])
+    g.add("jm", "JointMapping", {"backbone": 10.0}, inputs={"m": "inputs.m"})
+    g.probe("jm.q", "jm.backbone")
+    m = np.full((2, 18) if batch == 1 else (2, batch, 18), command)
+    rec = g.build(batch=batch, mode=mode).run(2, inputs={"m": m})
+    assert rec["jm.q"].shape == (2, batch, 18)
+    assert np.allclose(rec["jm.q"], np.radians(degrees))
+    assert rec["jm.backbone"].shape == (2, batch)
+    assert np.allclose(rec["jm.backbone"], np.radians(10.0))
