@@ -66,6 +66,30 @@ NO_MATCH = "cpgflow.__generate_mutants_and_stats_only__"  # a mutant name that m
 # change what any caller observes). Left out of the score while the function is unchanged; after
 # an edit of the function the numbering may differ, so the entry is ignored (and reported stale).
 EQUIVALENT: dict[str, tuple[str, str]] = {
+    "cpgflow.blocks.sources.x__samples__mutmut_29": (
+        "ea572fbbfce2",
+        'kind not in "iuf" -> not in "XXiufXX": a dtype kind is one letter, and no kind is X',
+    ),
+    "cpgflow.runtime.flatten.x__const_port__mutmut_14": (
+        "8eb3b4e24f07",
+        'kind in "iu" -> in "XXiuXX": a dtype kind is one letter, and no kind is X',
+    ),
+    "cpgflow.blocks.cpg.xǁChaosCPGǁ_on_change__mutmut_58": (
+        "354650993bff",
+        "p + 0 -> p - 0: both are the copy of p the comment asks for",
+    ),
+    "cpgflow.runtime.paths.x_port_path__mutmut_25": (
+        "f3d041992870",
+        "get_close_matches(n=1) -> n=2: only close[0], the best match, is used",
+    ),
+    "cpgflow.runtime.paths.x__walk__mutmut_36": (
+        "ea7ed7202f14",
+        "get_close_matches(n=1) -> n=3 (the default): only close[0], the best match, is used",
+    ),
+    "cpgflow.blocks.learning.xǁLearningNeuronǁconfigure__mutmut_19": (
+        "853dbc711209",
+        "np.asarray(w0, dtype=float) -> np.asarray(w0): w0 is list[float], pydantic made each a float",
+    ),
     "cpgflow.blocks.sources.x__samples__mutmut_64": (
         "ea572fbbfce2",
         "astype(float) -> astype(None): numpy's None dtype is float64",
