@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import os
 import textwrap
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -191,3 +192,46 @@ def test_a_failure_to_write_the_joined_recording_names_it_and_keeps_the_chunks(t
     assert (err.value.filename, err.value.errno) == (str(path), 28)
     assert err.value.message.startswith("no space left on device; the 4 ticks written before are kept in")
     assert Recording.load(path).t.tolist() == [0, 1, 2, 3]  # the chunks are still there
+
+
+# ----- wildcard probes and paths through subgraphs -------------------------------------------------
+def _top(tmp_path, probes: str) -> Path:
+    from conftest import GRAPHS
+
+    (tmp_path / "sum_pair.yaml").write_text((GRAPHS / "valid" / "sum_pair.yaml").read_text())
+    top = tmp_path / "top.yaml"
+    top.write_text(
+        "name: top\nblocks:\n  one: {type: Constant}\n  pair:\n    graph: sum_pair.yaml\n"
+        f"    inputs: {{a: one.y, b: one.y}}\nprobes: {probes}\n"
+    )
+    return top
+
+
+def test_a_wildcard_probe_names_every_output_of_a_subgraph_or_of_a_block_inside_it(tmp_path):
+    flat = Graph.load(_top(tmp_path, "[pair.*, pair.add.*]")).validate()
+    assert sorted(flat.probes) == ["pair.add.y", "pair.y"]
+
+
+def test_a_wildcard_through_a_block_that_is_no_subgraph_is_located(tmp_path, capsys):
+    top = _top(tmp_path, "[one.x.*]")
+    assert main(["validate", str(top)]) == 2
+    assert (
+        capsys.readouterr().err.splitlines()[0] == f"{top}:7:10: 'one.x.*': 'one' is not a subgraph of 'top'"
+    )
+
+
+def test_a_missing_block_inside_a_subgraph_is_reported_at_the_graph_line_that_includes_it(tmp_path):
+    from cpgflow.runtime import check_paths
+
+    top = _top(tmp_path, "[]")
+    with pytest.raises(GraphError) as err:
+        check_paths(Graph.load(top), ports=["pair.zzz.y"])
+    assert str(err.value) == f"{top}:5:12: 'pair.zzz.y': graph 'sum_pair' has no block 'zzz' (blocks: add)"
+
+
+def test_a_control_character_is_located_by_line_and_column_after_a_leading_blank_line(tmp_path, capsys):
+    f = tmp_path / "c.yaml"
+    f.write_bytes(b'\nname: t\nblocks: {a: {type: Gain, doc: "x\x01"}}\n')
+    assert main(["validate", str(f)]) == 2
+    err = capsys.readouterr().err.splitlines()[0]
+    assert err == f"{f}:3:33: control character U+0001 in a text file (is it a binary file?)"
