@@ -275,8 +275,10 @@ def _patch_variant_probes(doc: CommentedMap, origin: Origin, now: list[str]) -> 
 
 
 def _sibling(node: CommentedMap) -> Any:
-    """A model for the style of a value added to ``node``: its last value."""
-    return node[next(reversed(node))] if len(node) else None
+    """A model for the style of a value added to ``node``: its last value where all its values are
+    alike (blocks, inputs), else none (a block's fields: ``params`` is not styled as ``inputs``)."""
+    kinds = {type(v) for v in node.values()}
+    return node[next(reversed(node))] if len(kinds) == 1 else None
 
 
 def _leafy(value: Any) -> bool:
