@@ -138,7 +138,7 @@ def _prefixes(path: str) -> list[str]:
     return [".".join(parts[:k]) for k in range(len(parts), 0, -1)]
 
 
-def _choice(what: str, value: Any, choices: Sequence[str]) -> None:
+def _choice(what: str, value: Any, choices: Sequence[str | None]) -> None:
     if value not in choices:
         raise RunError(f"{what} must be one of {', '.join(map(repr, choices))}, got {value!r}")
 
@@ -204,11 +204,9 @@ class AMOSWD06Env(gymnasium.Env):
         self.max_episode_steps = max(1, int(round(max_episode_seconds / self.dt)))
         robot = flat.blocks[P.ROBOT_BLOCK].block
         self.observation_space, self.observation_names = _observation_space(robot.noise)
-        if action == "period":
-            self.periods = PERIODS
-            self.action_space = spaces.Discrete(len(PERIODS))
-        else:
-            self.action_space = _joint_space(joint_range)
+        self.periods = PERIODS
+        self._box = None if action == "period" else _joint_space(joint_range)
+        self.action_space = spaces.Discrete(len(PERIODS)) if self._box is None else self._box
         self.metadata = {**self.metadata, "render_fps": 1 / self.dt}
         self._sim: Simulator | None = None
         self._seed: int | None = None
@@ -234,20 +232,22 @@ class AMOSWD06Env(gymnasium.Env):
     def step(self, action):
         if self._sim is None:
             raise RunError("step() before reset(): reset the environment first")
-        if self.action == "period":
+        box, inputs = self._box, {}
+        if box is None:
             if not self.action_space.contains(action):
                 raise RunError(f"action {action!r} is not one of 0..{len(PERIODS) - 1} (periods {PERIODS})")
-            inputs = {PERIOD_INPUT: PERIODS[int(action)]}
+            inputs[PERIOD_INPUT] = PERIODS[int(action)]
         else:
             a = np.asarray(action, dtype=float)
-            if a.shape != self.action_space.shape:
+            if a.shape != box.shape:
                 raise RunError(
                     f"action: {N_JOINTS} joint targets ({', '.join(JOINT_NAMES)}), got shape {a.shape}"
                 )
-            inputs = {TARGETS_INPUT: np.clip(a, self.action_space.low, self.action_space.high)}
+            inputs[TARGETS_INPUT] = np.clip(a, box.low, box.high)
         self._sim.run(self.frame_skip, inputs=inputs, record=False)
         self._steps += 1
         before, self._pose = self._pose, self._robot().pose()
+        assert before is not None
         reward = float(self.reward_fn(before, self._pose))
         obs = self._observation()
         return obs, reward, self.fallen(), self._steps >= self.max_episode_steps, self._info()

@@ -2,6 +2,10 @@
 
 from __future__ import annotations
 
+import subprocess
+import sys
+from pathlib import Path
+
 import gymnasium
 import numpy as np
 import pytest
@@ -171,3 +175,12 @@ def test_errors_name_the_choices():
     # --set overrides apply to the env's graph: the selector is not in it
     with pytest.raises(GraphError, match="gait"):
         gymnasium.make(ID, sets=[(P.FORCE, 4)])
+
+
+def test_the_example_prints_both_returns():
+    example = Path(__file__).resolve().parents[2] / "examples" / "gym_policies.py"
+    out = subprocess.run(
+        [sys.executable, str(example), "--seconds", "1"], capture_output=True, text=True, check=True
+    ).stdout
+    assert "random period" in out and f"fixed tripod (p = {TRIPOD})" in out
+    assert out.count(" return ") == 2 and "27 steps" in out
