@@ -457,7 +457,8 @@ class Graph:
 
         A graph loaded from a file is written as that file with the edits made since: every
         comment, the key order and the layout are kept, changed values are replaced in place,
-        new entries appended at the end of their mapping, removed ones deleted (see
+        new blocks appended at the end of ``blocks:`` (a new field of a block after the fields
+        that come before it: ``params`` after ``type``), removed ones deleted (see
         :mod:`.roundtrip`). The text it starts from is the one loaded, so a change of the file
         on disk since does not leak in; saving over the file itself when it changed on disk
         since it was loaded is a :class:`GraphError` (it would overwrite that change). Where
