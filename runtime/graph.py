@@ -95,13 +95,16 @@ class Graph:
             g = _load_graph_file(spec.extends, path, pos.at(("extends",)), stack, session)
             g.name, g.doc = spec.name or g.name, spec.doc or g.doc
             g.dt = spec.dt if spec.dt is not None else g.dt
-            base_blocks, base_probes = frozenset(g.nodes), tuple(g.probes)
+            base_blocks = frozenset(g.nodes)
             for i, name in enumerate(spec.remove):
                 if name not in g.nodes:
                     raise GraphError(
                         f"remove: base graph '{g.label}' has no block '{name}'", pos.at(("remove", i))
                     )
                 del g.nodes[name]
+            # the base's probes of a removed block go with it (as Graph.remove drops them)
+            g.probes = [p for p in g.probes if p.partition(".")[0] not in spec.remove]
+            base_probes = tuple(g.probes)
         elif spec.remove:
             raise GraphError(
                 "'remove' needs 'extends' (a base graph to remove blocks from)", pos.at(("remove",), key=True)

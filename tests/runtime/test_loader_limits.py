@@ -533,3 +533,17 @@ def test_set_options_of_one_block_are_checked_together(capsys):
     assert capsys.readouterr().err.startswith(
         "command line: --set pre.losing_contact.threshold=1.7: block 'pre.losing_contact': "
     )
+
+
+def test_a_variant_that_removes_a_block_drops_the_bases_probes_on_it(tmp_path):
+    (tmp_path / "base.yaml").write_text(
+        "blocks:\n  a: {type: Constant}\n  b: {type: Gain, inputs: {u: a.y}}\nprobes: [a.y, b.y]\n"
+    )
+    (tmp_path / "variant.yaml").write_text(
+        "extends: base.yaml\nremove: [b]\nblocks:\n  c: {type: Gain, inputs: {u: a.y}}\nprobes: [c.y]\n"
+    )
+    g = Graph.load(tmp_path / "variant.yaml")
+    assert g.probes == ["a.y", "c.y"]
+    assert g.build().run(2).keys() == {"a.y", "c.y"}
+    g.save(tmp_path / "again.yaml")  # the variant still saves as a variant
+    assert Graph.load(tmp_path / "again.yaml").probes == ["a.y", "c.y"]
