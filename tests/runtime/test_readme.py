@@ -16,7 +16,7 @@ def _python_blocks(section: str) -> list[str]:
     return re.findall(r"```python\n(.*?)```", text[start:end], re.S)
 
 
-@pytest.mark.parametrize("section", ["In Python", "Layout"])
+@pytest.mark.parametrize("section", ["In Python", "A gymnasium environment", "Layout"])
 def test_readme_python_examples_run(section, tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
     blocks = _python_blocks(section)
