@@ -122,5 +122,5 @@ class SensorParams(_Model):
 
 
 def as_vector(reading: dict[str, float | np.ndarray]) -> np.ndarray:
-    """All channels in ``CHANNELS`` order as one flat vector (24 numbers)."""
+    """All channels in ``CHANNELS`` order as one flat vector (23 numbers: GR has 3, IM 2)."""
     return np.concatenate([np.ravel(reading[c.name]) for c in CHANNELS]).astype(float)
