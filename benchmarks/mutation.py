@@ -126,6 +126,10 @@ EQUIVALENT: dict[str, tuple[str, str]] = {
         "141ca444cb59",
         "np.zeros(0, np.int64) -> np.zeros(0, None): Recording() converts t to int64 itself",
     ),
+    "cpgflow.runtime.recording.xǁRecordingWriterǁclose__mutmut_22": (
+        "d79f1cb077da",
+        "np.zeros(0, np.int64) -> np.zeros(0, None): Recording() converts t to int64 itself",
+    ),
     "cpgflow.runtime.yamlio.xǁ_Builderǁ_size__mutmut_40": (
         "b96a1c7ddb9a",
         "sizing.discard(id(node)) -> discard(None): the node is memoised in sizes next, and a memoised "

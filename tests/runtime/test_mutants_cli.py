@@ -184,3 +184,33 @@ def test_an_input_array_of_the_wrong_shape_is_reported_in_the_input_file(shape, 
     p = tmp_path / "in.npz"
     np.savez(p, a=np.zeros(shape), b=np.zeros(3))
     assert _input_error(p, capsys) == f"{p}: graph input 'a': expected shape (3, 1) or (3,), got {shape}"
+
+
+# ----- a graph run's defaults and its recording's name ----------------------------------------------
+LOOP = str(GRAPHS / "valid" / "loop.yaml")
+
+
+def test_a_graph_run_without_ticks_runs_1000_and_a_record_name_gets_npz_appended(tmp_path, capsys):
+    assert main(["run", LOOP, "-q", "--record", str(tmp_path / "r.data")]) == 0
+    out, _ = lines(capsys)
+    assert out[0].startswith("ran 1000 ticks x 1 instance(s) of 'loop' in ")
+    assert out[1] == f"recorded neuron.y, sum.y -> {tmp_path / 'r.data.npz'}"
+    from cpgflow.runtime import Recording
+
+    assert Recording.load(tmp_path / "r.data.npz").ticks == 1000
+
+
+def test_a_record_path_in_a_missing_folder_is_a_command_line_error(tmp_path, capsys):
+    target = tmp_path / "nodir" / "x.npz"
+    assert main(["run", LOOP, "-q", "--record", str(target)]) == 2
+    _, err = lines(capsys)
+    assert err[0] == f"command line: --record {target}: no folder '{tmp_path / 'nodir'}'"
+
+
+def test_a_bad_allow_import_module_name_is_a_command_line_error(capsys):
+    assert main(["validate", LOOP, "--allow-import", "bad name"]) == 2
+    _, err = lines(capsys)
+    assert err[0] == (
+        "command line: --allow-import bad name: cannot allow imports of 'bad name': "
+        "expected a module name such as 'mylab.blocks'"
+    )
