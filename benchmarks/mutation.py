@@ -21,7 +21,7 @@ restricts it to some source files. ``--report-only`` prints the score of the las
 ``--seed 0 1`` draws one sample per seed and runs them in one go (the stats once), each scored
 on its own. ``--keep-kills`` runs again only what the last run of a seed did not kill (kills in
 functions whose source changed are run again too): the tests only grew, so a kill stays a kill.
-``--sample-from RESULTS.json`` runs the sample of an earlier run again (its mutants that still
+``--sample-from RESULTS.json...`` runs the samples of earlier runs again (its mutants that still
 exist). ``--survivors`` lists the mutants not killed (``mutmut show NAME`` in STAGE prints a diff).
 
 mutmut names a mutant by its file's path and the tests import ``cpgflow.blocks.selector``, not
@@ -281,7 +281,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument(
         "--results", type=Path, default=Path("/tmp/cpgflow-mutation-results"), help="sample results"
     )
-    ap.add_argument("--sample-from", type=Path, help="also run the sample of this results file again")
+    ap.add_argument(
+        "--sample-from", type=Path, nargs="*", default=[], help="also run the samples of these results files"
+    )
     ap.add_argument("--jobs", type=int, default=2, help="mutmut's --max-children")
     ap.add_argument("--report-only", action="store_true", help="print the score of the last run")
     ap.add_argument("--survivors", action="store_true", help="list the surviving mutants")
@@ -306,17 +308,17 @@ def main(argv: list[str] | None = None) -> int:
         hashes = function_hashes(args.stage)
         seeds = args.seed if args.sample else []
         chosen: dict[str, list[str]] = {f"seed {s}": draw(codes, args.sample, s) for s in seeds}
-        if args.sample_from:  # the mutants of an earlier sample that still exist
-            last = json.loads(args.sample_from.read_text(encoding="utf-8"))
+        again: dict[str, Path] = {}
+        for path in args.sample_from:  # the mutants of an earlier sample that still exist
+            last = json.loads(path.read_text(encoding="utf-8"))
             names = [m for m in last["codes"] if m in codes]
-            gone = len(last["codes"]) - len(names)
-            print(f"{gone} mutants of {args.sample_from} are gone (their code changed)")
-            chosen[f"the sample of {args.sample_from}"] = names
+            print(f"{len(last['codes']) - len(names)} mutants of {path} are gone (their code changed)")
+            chosen[f"the sample of {path}"] = names
+            again[f"the sample of {path}"] = path
         kept: dict[str, int] = {}
         if args.keep_kills:
             for label, names in chosen.items():
-                again = label.startswith("the sample of")
-                last_run = args.sample_from if again else args.results / f"{label.replace(' ', '')}.json"
+                last_run = again.get(label, args.results / f"{label.replace(' ', '')}.json")
                 kept.update(kept_kills(last_run, names, hashes))
         todo = sorted({m for names in chosen.values() for m in names} - set(kept))
         if todo:  # one run for every seed: the stats are collected once
@@ -325,9 +327,14 @@ def main(argv: list[str] | None = None) -> int:
         print(f"\nmutants and stats in {t_generate:.0f} s; {len(kept)} kills kept, {len(todo)} mutants run")
         for label, names in chosen.items():
             codes = {m: now[m] for m in names}
-            seed = int(label.split()[1]) if label.startswith("seed ") else -1  # -1: --sample-from
-            sample_file.write_text(json.dumps({"seed": seed, "mutants": names}), encoding="utf-8")
-            save_results(args.results, seed, population, codes, hashes)
+            if label in again:  # kept as "PATH.again.json" next to the results it repeats
+                seed = json.loads(again[label].read_text(encoding="utf-8"))["seed"]
+                record = {"seed": seed, "population": population, "codes": codes, "hashes": hashes}
+                again[label].with_suffix(".again.json").write_text(json.dumps(record), encoding="utf-8")
+            else:
+                seed = int(label.split()[1])
+                sample_file.write_text(json.dumps({"seed": seed, "mutants": names}), encoding="utf-8")
+                save_results(args.results, seed, population, codes, hashes)
             print(f"\n== {label}: {len(names)} mutants")
             report(codes, population, args.survivors, hashes)
         print(f"wall time {time.perf_counter() - start:.0f} s")
