@@ -235,3 +235,34 @@ def test_a_control_character_is_located_by_line_and_column_after_a_leading_blank
     assert main(["validate", str(f)]) == 2
     err = capsys.readouterr().err.splitlines()[0]
     assert err == f"{f}:3:33: control character U+0001 in a text file (is it a binary file?)"
+
+
+# ----- a block's doc and a bad default survive a round trip / are located ---------------------------
+def test_a_block_doc_given_in_code_is_saved_and_loaded_back(tmp_path):
+    g = Graph()
+    g.add("a", "Constant", {"value": 1.0}, doc="the drive")
+    g.save(tmp_path / "g.yaml")
+    assert Graph.load(tmp_path / "g.yaml").nodes["a"].doc == "the drive"
+
+
+def test_a_float_default_of_an_int_input_is_reported_at_its_default(tmp_path, capsys):
+    f = tmp_path / "d.yaml"
+    f.write_text("name: t\ninputs:\n  n: {dtype: int64, default: 1.5}\nblocks:\n  g: {type: Gain}\n")
+    assert main(["validate", str(f)]) == 2
+    err = capsys.readouterr().err.splitlines()[0]
+    assert err == f"{f}:3:30: input 'n': default 1.5 of an int64 input: 1.5 is not an int"
+
+
+def test_a_chunk_that_cannot_be_written_is_named(tmp_path, monkeypatch):
+    from cpgflow.runtime import OutputError, recording
+
+    w = RecordingWriter(tmp_path / "r.npz", flush_seconds=0.0)
+
+    def full_disk(target, data):
+        raise OutputError("no space left on device", target, 28)
+
+    monkeypatch.setattr(recording, "write_atomic", full_disk)
+    with pytest.raises(OutputError) as err:
+        w.write(_ticks(0, 3))
+    assert (err.value.filename, err.value.errno) == (str(w.folder / "chunk-000000.npz"), 28)
+    assert err.value.message == "no space left on device; no ticks were written before"
