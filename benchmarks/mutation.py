@@ -4,25 +4,30 @@ Run it in a venv of its own (it installs nothing; mutmut and cpgflow[test] must 
 
     python -m venv /tmp/mutvenv && /tmp/mutvenv/bin/pip install -e '.[test]' 'mutmut>=3.10,<4'
 
-A sampled score (what the README quotes; ~6,000 mutants take many hours on two cores, a sample of
-300 about half an hour)::
+A sampled score (what the README quotes; the ~9,700 mutants take many hours on two cores, a
+sample of 300 about 20 minutes)::
 
-    nice -n 10 /tmp/mutvenv/bin/python benchmarks/mutation.py --sample 300 --seed 0 --jobs 2
+    nice -n 10 /tmp/mutvenv/bin/python benchmarks/mutation.py --sample 300 --seed 0 --jobs 2 --survivors
 
 generates every mutant and mutmut's test-coverage stats once (``mutmut run`` with a name that
 matches no mutant: mutmut mutates every file and runs the suite under its trampolines, saves both,
 then stops at its "nothing matches" check), lists every mutant from mutmut's meta files (the
-population), draws a uniform sample of N (the N smallest of sha256("SEED:NAME"), stable when other
-code changes), runs
-exactly those (``mutmut run --max-children JOBS NAME...``) and prints killed / N with a 95 %
-Wilson interval per package (runtime/, blocks/) and in all, the population size and the wall
-time. The full run (every mutant) is the same command without ``--sample``; ``--only FILE...``
-restricts it to some source files. ``--report-only`` prints the score of the last run again,
-``--seed 0 1`` draws one sample per seed and runs them in one go (the stats once), each scored
-on its own. ``--keep-kills`` runs again only what the last run of a seed did not kill (kills in
-functions whose source changed are run again too): the tests only grew, so a kill stays a kill.
-``--sample-from RESULTS.json...`` runs the samples of earlier runs again (its mutants that still
-exist). ``--survivors`` lists the mutants not killed (``mutmut show NAME`` in STAGE prints a diff).
+population), draws a uniform sample of N (the N smallest of sha256("SEED:NAME"): the same mutants
+again for the same seed wherever their code is unchanged), runs exactly those (``mutmut run
+--max-children JOBS NAME...``) and prints killed / n with a 95 % Wilson interval per package
+(runtime/, blocks/), per module and in all, the population size and the wall time. Each sample's
+results go to ``--results`` (default /tmp/cpgflow-mutation-results/seedS.json).
+
+- ``--seed 0 1`` draws one sample per seed and runs them in one go (the stats once), each scored
+  on its own. A fresh seed is the unbiased figure; a sample whose survivors tests were written
+  against is biased upward when run again (say which one a figure is).
+- ``--sample-from RESULTS.json...`` runs the samples of earlier runs again (those of their mutants
+  that still exist), e.g. to see the same sample after new tests; ``--keep-kills`` then runs only
+  what that run did not kill (a kill in a function whose source changed is run again): the tests
+  only grew, so a kill stays a kill.
+- Without ``--sample`` every mutant runs (``--only FILE...``: of some source files).
+- ``--report-only`` prints the score of the last run again; ``--survivors`` lists the mutants not
+  killed (``mutmut show NAME`` in STAGE prints a mutant's diff).
 
 mutmut names a mutant by its file's path and the tests import ``cpgflow.blocks.selector``, not
 ``blocks.selector`` (the folders are mapped onto the namespace only by the installation). So the
@@ -37,7 +42,9 @@ touched.
 Counting: killed, timed out and segfaulted mutants are killed (mutmut's convention: the tests saw
 each fail); survivors and mutants no fast test reaches ("no tests") are not. A mutant listed in
 EQUIVALENT (it cannot change behaviour; the reason says why) is left out of the numerator and the
-denominator, and the report says how many were left out.
+denominator, and the report says how many were left out. A function called only while a module
+is imported (a port declared in a class body) has no test in mutmut's stats, so its mutants are
+"no tests" whatever the suite checks: they count as survivors.
 """
 
 from __future__ import annotations
