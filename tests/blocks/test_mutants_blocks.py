@@ -132,3 +132,20 @@ def test_joint_mapping_puts_commands_minus_one_and_plus_one_on_the_window_ends(c
     assert np.allclose(rec["jm.q"], np.radians(degrees))
     assert rec["jm.backbone"].shape == (2, batch)
     assert np.allclose(rec["jm.backbone"], np.radians(10.0))
+
+
+# ----- the current error (spec §8): e = mean of I - I_d over the last `window` ticks, 0 below theta -
+def test_the_current_error_is_the_windowed_mean_excess_one_tick_late(mode):
+    batch = 1 if mode == "single" else 2
+    I = np.array([1.5, 1.0, 1.0, 1.0, 3.0, 1.0])  # noqa: E741  (the paper's name)
+    # window 3, I_d 1: excess 0.5, 0, 0 | 0 (0.5 left the window), 2 -> means 0.5, 0.25, 1/6, 0, 2/3
+    expected = [0.0, 0.5, 0.25, 1 / 6, 0.0, 2 / 3]
+    g = Graph()
+    g.inputs["I"] = InputSpec(dtype="float64")
+    g.add("ce", "CurrentError", {"I_d": 1.0, "window": 3, "theta": 0.1}, inputs={"I": "inputs.I"})
+    g.probe("ce.e")
+    inputs = I if batch == 1 else np.stack([I, np.full(6, 1.0)], axis=1)  # instance 1: no excess
+    e = g.build(batch=batch, mode=mode).run(6, inputs={"I": inputs})["ce.e"]
+    assert np.allclose(e[:, 0], expected)
+    if batch == 2:
+        assert np.all(e[:, 1] == 0.0)  # each instance averages its own window
