@@ -21,7 +21,7 @@ from pydantic import ValidationError
 from .block import Block
 from .errors import GraphError, Location, ParameterError
 from .fileformat import NAME_PATTERN, RESERVED, GraphSpec, InputSpec
-from .files import write_atomic
+from .files import output_error, write_atomic
 from .flatten import FlatGraph, flatten
 from .nodes import ALL, Node, parse_ref, source_block
 from .plugins import find_graph, is_shipped
@@ -487,6 +487,10 @@ class Graph:
                     ):
                         continue  # a shipped graph: its bare name is found from anywhere
                     node.graph_file = _relpath(src, path.parent)
+        try:  # first: the check of the edited text resolves its includes through this folder
+            path.parent.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise output_error(path, exc) from None
         origin = self._saved_origin(path)
         write_atomic(path, origin.text)
         self.source, self.origin = path, origin

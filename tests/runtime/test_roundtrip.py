@@ -284,3 +284,15 @@ def test_a_graph_from_a_string_keeps_its_comments_and_one_built_in_code_saves_as
     built = Graph(name="b").add("k", "Gain", {"k": 2.0})
     save_quietly(built, tmp_path / "b.yaml")
     assert (tmp_path / "b.yaml").read_text() == built.to_yaml()
+
+
+def test_saving_into_a_new_folder_keeps_the_comments(tmp_path):
+    from conftest import GRAPHS
+
+    g = Graph.load(GRAPHS / "valid" / "composed.yaml")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # a CommentsLostWarning would fail the test
+        g.save(tmp_path / "new" / "folder" / "composed.yaml")
+    saved = (tmp_path / "new" / "folder" / "composed.yaml").read_text()
+    original = (GRAPHS / "valid" / "composed.yaml").read_text()
+    assert [ln for ln in saved.splitlines() if "#" in ln] == [ln for ln in original.splitlines() if "#" in ln]
