@@ -61,11 +61,15 @@ class Replay(Block):
                 )
             self._shape = arr.shape[2:]
             cols = arr.shape[1]
-            if cols not in (1, self.batch):
+            # the batch is known once a simulator binds it (an instance attribute); a block made
+            # for validation only has the class default and takes a recording of any width
+            bound = "batch" in vars(self)
+            if cols not in (1, self.batch) and bound:
                 raise param_error(
                     f"Replay: recording has {cols} instances for a batch of {self.batch}", "file"
                 )
-            arr = np.broadcast_to(arr, (arr.shape[0], self.batch, *self._shape))
+            width = self.batch if bound else cols
+            arr = np.broadcast_to(arr, (arr.shape[0], width, *self._shape))
         else:
             self._shape = arr.shape[1:]
             arr = np.broadcast_to(arr[:, None], (arr.shape[0], self.batch, *self._shape))

@@ -43,7 +43,7 @@ import numpy as np
 
 from . import mathns
 from .block import Block, Port, call_plan
-from .errors import GraphError
+from .errors import GraphError, ParameterError
 from .flatten import FlatBlock, FlatGraph, Source
 from .order import block_order
 
@@ -122,7 +122,12 @@ def compile_plan(
     for name, fb in flat.blocks.items():
         b = copy.copy(fb.block)
         b.m, b.batch, b.rng = m, batch, seed_for(seed, name)
-        _bind_per_instance(name, b, mode, batch)
+        try:
+            _bind_per_instance(name, b, mode, batch)
+        except ParameterError as exc:  # a parameter that does not fit this batch (a recording's width)
+            param = getattr(exc, "param", None)
+            where = exc.where or fb.node.where(*(("params", param) if param in fb.node.params else ()))
+            raise ParameterError(f"block '{name}': {exc.message}", where) from None
         blocks[name] = b
     probe_sources: dict[str, Source] = dict(flat.probes)
     for ref in probes or ():

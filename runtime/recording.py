@@ -134,9 +134,10 @@ class Recording(Mapping[str, np.ndarray]):
     @classmethod
     def _load_file(cls, path: Path) -> Recording:
         try:
-            with np.load(path, allow_pickle=False) as z:
-                if not hasattr(z, "files"):
-                    raise ValueError("a single array (.npy), not an .npz archive of named arrays")
+            loaded = np.load(path, allow_pickle=False)
+            if not hasattr(loaded, "files"):  # np.load gives a bare array for a .npy file
+                raise ValueError("a single array (.npy), not an .npz archive of named arrays")
+            with loaded as z:
                 data = {k: z[k] for k in z.files if k not in _META}
                 t = z["t"] if "t" in z.files else np.arange(len(next(iter(data.values()), [])))
                 dt = float(z["dt"]) if "dt" in z.files else None

@@ -149,3 +149,20 @@ def test_the_current_error_is_the_windowed_mean_excess_one_tick_late(mode):
     assert np.allclose(e[:, 0], expected)
     if batch == 2:
         assert np.all(e[:, 1] == 0.0)  # each instance averages its own window
+
+
+def test_replay_plays_a_per_instance_recording_to_its_batch_and_refuses_another_width(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)  # a Replay's file is read from the working directory
+    rec = np.arange(12.0).reshape(4, 3)  # 4 ticks x 3 instances
+    np.savez(tmp_path / "r3.npz", **{"a.y": rec})
+    (tmp_path / "r3.yaml").write_text(
+        "name: r\nblocks:\n  src: {type: Replay, params: {file: r3.npz, key: a.y}}\nprobes: [src.y]\n"
+    )
+    g = Graph.load(tmp_path / "r3.yaml")
+    out = g.build(batch=3).run(4)["src.y"]
+    assert out.tolist() == rec.tolist()  # column i feeds instance i
+    with pytest.raises(ParameterError) as info:
+        g.build(batch=2)
+    assert str(info.value) == (
+        f"{tmp_path / 'r3.yaml'}:3:38: block 'src': Replay: recording has 3 instances for a batch of 2"
+    )

@@ -346,3 +346,12 @@ def test_rlimit_fallback_is_what_a_full_disk_gives(tmp_path):
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert r.stdout.startswith(f"{errno.EFBIG} cannot write '{tmp_path / 'big.bin'}': File too large")
     assert not list(tmp_path.iterdir())  # no temporary file left behind
+
+
+def test_a_single_array_file_is_no_recording(tmp_path):
+    f = tmp_path / "one.npy"
+    np.save(f, np.zeros(3))
+    with pytest.raises(
+        RunError, match=r"one\.npy: cannot read recording: a single array \(\.npy\), not an \.npz"
+    ):
+        Recording.load(f)
