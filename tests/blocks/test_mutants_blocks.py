@@ -166,3 +166,15 @@ def test_replay_plays_a_per_instance_recording_to_its_batch_and_refuses_another_
     assert str(info.value) == (
         f"{tmp_path / 'r3.yaml'}:3:38: block 'src': Replay: recording has 3 instances for a batch of 2"
     )
+
+
+@pytest.mark.parametrize("batch", [1, 3])
+def test_a_weighted_sum_weighs_each_input_by_its_own_weight(batch):
+    g = Graph("weighted")
+    for name, value in (("a", 1.0), ("b", 2.0), ("c", 4.0)):
+        g.add(name, "Constant", {"value": value})
+    wires = {"in0": "a.y", "in1": "b.y", "in2": "c.y"}
+    g.add("s", "Sum", {"n": 3, "weights": [2.0, -3.0, 0.5]}, inputs=wires)
+    g.probe("s.y")
+    y = g.build(batch=batch).run(2)["s.y"]
+    assert y.tolist() == [[2.0 * 1 - 3.0 * 2 + 0.5 * 4] * batch] * 2  # -2.0, by hand
