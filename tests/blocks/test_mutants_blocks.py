@@ -178,3 +178,16 @@ def test_a_weighted_sum_weighs_each_input_by_its_own_weight(batch):
     g.probe("s.y")
     y = g.build(batch=batch).run(2)["s.y"]
     assert y.tolist() == [[2.0 * 1 - 3.0 * 2 + 0.5 * 4] * batch] * 2  # -2.0, by hand
+
+
+@pytest.mark.parametrize("bad", [".nan", ".inf", "true", "high"])
+def test_a_weight_file_with_a_weight_that_is_no_finite_number_is_an_error_at_its_line(tmp_path, bad):
+    from cpgflow.blocks.learning import load_weights
+
+    f = tmp_path / "w.yaml"
+    f.write_text(f"weights:\n  IM: 0.5\n  GR: {bad}\n")
+    with pytest.raises(ParameterError) as info:
+        load_weights(f)
+    assert str(info.value).startswith(f"{f}:3:7: weight of 'GR' must be a finite number, got ")
+    f.write_text("weights:\n  IM: 0.5\n  GR: -2\n")
+    assert load_weights(f) == {"IM": 0.5, "GR": -2.0}
