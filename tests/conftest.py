@@ -5,7 +5,20 @@ from pathlib import Path
 
 import pytest
 
+from cpgflow.runtime import Graph
+
 GRAPHS = Path(__file__).parent / "graphs"
+
+
+def readme_loop(k: float = 1.5) -> Graph:
+    """The README's 5-block loop, const -> sum -> tanh -> delay -> gain -> sum (nothing probed)."""
+    g = Graph("loop")
+    g.add("drive", "Constant", {"value": 0.5})
+    g.add("sum", "Sum", {"n": 2}, inputs={"in0": "drive.y", "in1": "gain.y"})
+    g.add("neuron", "TanhNeuron", inputs={"x": "sum.y"})
+    g.add("delay", "UnitDelay", inputs={"u": "neuron.y"})
+    g.add("gain", "Gain", {"k": k}, inputs={"u": "delay.y"})
+    return g
 
 
 @pytest.fixture(params=["single", "batched"])

@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import readme_loop
 from pydantic import BaseModel
 
 from cpgflow.runtime import (
@@ -27,17 +28,6 @@ from cpgflow.runtime import (
     RunError,
     State,
 )
-
-
-def readme_loop() -> Graph:
-    """The README's 5-block loop, const -> sum -> tanh -> delay -> gain -> sum, probed."""
-    g = Graph("loop")
-    g.add("drive", "Constant", {"value": 0.5})
-    g.add("sum", "Sum", {"n": 2}, inputs={"in0": "drive.y", "in1": "gain.y"})
-    g.add("neuron", "TanhNeuron", inputs={"x": "sum.y"})
-    g.add("delay", "UnitDelay", inputs={"u": "neuron.y"})
-    g.add("gain", "Gain", {"k": 1.5}, inputs={"u": "delay.y"})
-    return g
 
 
 def noisy_graph() -> Graph:

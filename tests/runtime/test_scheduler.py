@@ -2,19 +2,13 @@
 
 import numpy as np
 import pytest
-from conftest import GRAPHS
+from conftest import GRAPHS, readme_loop
 
 from cpgflow.runtime import Graph, GraphError, RunError
 
 
 def loop_graph(k: float = 1.5) -> Graph:
-    g = Graph("loop")
-    g.add("drive", "Constant", {"value": 0.5})
-    g.add("sum", "Sum", {"n": 2}, inputs={"in0": "drive.y", "in1": "gain.y"})
-    g.add("neuron", "TanhNeuron", inputs={"x": "sum.y"})
-    g.add("delay", "UnitDelay", inputs={"u": "neuron.y"})
-    g.add("gain", "Gain", {"k": k}, inputs={"u": "delay.y"})
-    return g.probe("neuron.y", "delay.y", "sum.y")
+    return readme_loop(k).probe("neuron.y", "delay.y", "sum.y")
 
 
 def reference_loop(ticks: int, k: float = 1.5) -> np.ndarray:

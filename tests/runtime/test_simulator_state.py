@@ -8,6 +8,7 @@ properties for the real pybullet robot in closed loop.
 
 import numpy as np
 import pytest
+from conftest import readme_loop
 from pydantic import BaseModel
 
 from cpgflow.runtime import Block, Graph, GraphError, In, Out, RunError, State
@@ -186,13 +187,7 @@ def test_update_returning_the_wrong_number_of_states_is_a_build_error_naming_the
 
 
 def test_the_plan_is_named_after_blocks_and_ports_with_a_comment_per_line():
-    g = Graph("loop")
-    g.add("drive", "Constant", {"value": 0.5})
-    g.add("sum", "Sum", {"n": 2}, inputs={"in0": "drive.y", "in1": "gain.y"})
-    g.add("neuron", "TanhNeuron", inputs={"x": "sum.y"})
-    g.add("delay", "UnitDelay", inputs={"u": "neuron.y"})
-    g.add("gain", "Gain", {"k": 1.5}, inputs={"u": "delay.y"})
-    src = g.probe("neuron.y").build().source()
+    src = readme_loop().probe("neuron.y").build().source()
     assert "sum_y = sum_output(drive_y, gain_y)  # sum (Sum): output" in src
     assert "neuron_y = neuron_update(sum_y)  # neuron (TanhNeuron): update" in src
     lines = src.splitlines()
