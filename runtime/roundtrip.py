@@ -27,7 +27,7 @@ import difflib
 import hashlib
 import io
 import math
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -380,31 +380,31 @@ def _rewrapped(line: str, like: list[str]) -> list[str]:
     return lines
 
 
-def _split_comment(line: str) -> tuple[str, str]:
-    """A line as its code and its comment (``# ...``, outside quotes; empty if none)."""
+def _unquoted(text: str) -> Iterator[tuple[int, str]]:
+    """The column and character of every character of ``text`` outside quotes (the quote
+    characters themselves excluded)."""
     quote = ""
-    for n, ch in enumerate(line):
+    for n, ch in enumerate(text):
         if quote:
             if ch == quote:
                 quote = ""
         elif ch in "'\"":
             quote = ch
-        elif ch == "#" and (n == 0 or line[n - 1] in " \t"):
+        else:
+            yield n, ch
+
+
+def _split_comment(line: str) -> tuple[str, str]:
+    """A line as its code and its comment (``# ...``, outside quotes; empty if none)."""
+    for n, ch in _unquoted(line):
+        if ch == "#" and (n == 0 or line[n - 1] in " \t"):
             return line[:n], line[n:]
     return line, ""
 
 
 def _last_comma(code: str, limit: int) -> int:
     """The last comma (outside quotes) at or before column ``limit``, else the first one."""
-    quote, commas = "", []
-    for n, ch in enumerate(code):
-        if quote:
-            if ch == quote:
-                quote = ""
-        elif ch in "'\"":
-            quote = ch
-        elif ch == ",":
-            commas.append(n)
+    commas = [n for n, ch in _unquoted(code) if ch == ","]
     fit = [n for n in commas if n < limit]
     return fit[-1] if fit else (commas[0] if commas else -1)
 
