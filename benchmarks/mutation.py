@@ -162,7 +162,10 @@ def stage(dest: Path) -> None:
 
 
 def mutmut(stage_dir: Path, *args: str) -> subprocess.CompletedProcess:
-    env = {**os.environ, "PYTHONDONTWRITEBYTECODE": "1"}
+    # a test that runs ``cpgflow`` in a subprocess must import the mutated code too: mutmut's
+    # trampolines read the active mutant from MUTANT_UNDER_TEST, which the subprocess inherits
+    path = os.pathsep.join(p for p in (str(stage_dir / "mutants"), os.environ.get("PYTHONPATH")) if p)
+    env = {**os.environ, "PYTHONDONTWRITEBYTECODE": "1", "PYTHONPATH": path}
     # started in the background by a shell (``cmd &``), SIGINT is ignored and the child would
     # inherit that: the tests of Ctrl-C handling need it delivered
     restore = lambda: signal.signal(signal.SIGINT, signal.SIG_DFL)  # noqa: E731
