@@ -43,8 +43,10 @@ Counting: killed, timed out and segfaulted mutants are killed (mutmut's conventi
 each fail); survivors and mutants no fast test reaches ("no tests") are not. A mutant listed in
 EQUIVALENT (it cannot change behaviour; the reason says why) is left out of the numerator and the
 denominator, and the report says how many were left out. A function called only while a module
-is imported (a port declared in a class body) has no test in mutmut's stats, so its mutants are
-"no tests" whatever the suite checks: they count as survivors.
+is imported (a port declared in a class body) has no test in mutmut's stats, so mutmut marks its
+mutants "no tests" without running them; the script then runs the whole fast suite against each
+such mutant of the sample (the trampolines read the active mutant when they are imported, so the
+class bodies see it): killed if a test fails or collection breaks, else a survivor.
 """
 
 from __future__ import annotations
@@ -171,6 +173,28 @@ def mutmut(stage_dir: Path, *args: str) -> subprocess.CompletedProcess:
     restore = lambda: signal.signal(signal.SIGINT, signal.SIG_DFL)  # noqa: E731
     cmd = [sys.executable, "-m", "mutmut", *args]
     return subprocess.run(cmd, cwd=stage_dir, env=env, preexec_fn=restore)
+
+
+def import_time(stage_dir: Path, name: str) -> int:
+    """Run the whole fast suite against a mutant mutmut found no test for: a function called only
+    while a module is imported (a port declared in a class body) is in no test's stats, yet the
+    tests see the mutant, since the active mutant is read when the trampolines are imported.
+    pytest's exit code: 0 survived, 1 (a test failed), 2 (collection failed: the import broke)
+    and 3 killed; 5 (nothing collected) stays "no tests"."""
+    cfg = (ROOT / "benchmarks" / "mutmut.cfg").read_text(encoding="utf-8")
+    selection = cfg.split("pytest_add_cli_args_test_selection =", 1)[1].split("pytest_add_cli_args =")[0]
+    args = [ln.strip() for ln in selection.splitlines() if ln.strip() and not ln.lstrip().startswith("#")]
+    mutants = stage_dir / "mutants"
+    env = {**os.environ, "PYTHONDONTWRITEBYTECODE": "1", "PYTHONPATH": str(mutants)}
+    env["MUTANT_UNDER_TEST"] = name
+    cmd = [sys.executable, "-m", "pytest", "--rootdir=.", "-x", "-q", "-p", "no:randomly", "-p", "no:xdist"]
+    try:
+        code = subprocess.run(
+            [*cmd, "--timeout", "300", *args], cwd=mutants, env=env, capture_output=True, timeout=1800
+        ).returncode
+    except subprocess.TimeoutExpired:
+        return 36  # mutmut's code for a timeout: killed
+    return {0: 0, 1: 1, 2: 1, 3: 1}.get(code, 33)
 
 
 def exit_codes(stage_dir: Path) -> dict[str, int | None]:
@@ -334,6 +358,10 @@ def main(argv: list[str] | None = None) -> int:
         if todo:  # one run for every seed: the stats are collected once
             mutmut(args.stage, "run", "--max-children", str(args.jobs), *todo)
         now = {**exit_codes(args.stage), **kept}
+        no_tests = [m for m in todo if now[m] == 33]
+        for i, m in enumerate(no_tests, 1):  # the import-time ones: the whole suite, one by one
+            now[m] = import_time(args.stage, m)
+            print(f"import-time mutant {i}/{len(no_tests)} {m}: {'killed' if now[m] in KILLED else 'not'}")
         print(f"\nmutants and stats in {t_generate:.0f} s; {len(kept)} kills kept, {len(todo)} mutants run")
         for label, names in chosen.items():
             codes = {m: now[m] for m in names}
