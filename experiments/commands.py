@@ -72,6 +72,13 @@ def _args_main(g) -> None:
         "--seconds", type=non_negative_float, help="simulated seconds (default 600; or give --ticks)"
     )
     g.add_argument("--gui", action="store_true", help="show the pybullet window")
+    g.add_argument(
+        "--from",
+        dest="from_run",
+        metavar="RUN_DIR",
+        help="repeat the run of this run folder exactly (its graph, --set, seed, world, ticks) "
+        "into --out (default RUN_DIR-repeat)",
+    )
 
 
 def _main(args: argparse.Namespace) -> int:
@@ -79,6 +86,10 @@ def _main(args: argparse.Namespace) -> int:
 
     from .closed_loop.main_job import main_job
 
+    if getattr(args, "from_run", None):
+        from .provenance import repeat_run
+
+        return repeat_run(args)
     return main_job(args, sets=parse_set(args.set))
 
 

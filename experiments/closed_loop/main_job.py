@@ -36,7 +36,9 @@ from cpgflow.runtime.files import write_atomic
 from cpgflow.runtime.interrupt import StopOnSignal
 from cpgflow.runtime.recording import RecordingWriter
 
-from .graph import closed_loop_graph, world_of
+from ..provenance import record
+from . import paths as P
+from .graph import GRAPH, closed_loop_graph, param_value, world_of
 from .metrics import summary
 from .plots import plot_footfall, plot_period, plot_trajectory
 
@@ -46,9 +48,17 @@ RECORDING, SUMMARY = "recording.npz", "summary.json"
 FIGURES = ("trajectory.png", "period.png", "footfall.png")
 
 
-def main_job(args: argparse.Namespace, sets: Sequence[tuple[str, Any]] = ()) -> int:
+def main_job(
+    args: argparse.Namespace,
+    sets: Sequence[tuple[str, Any]] = (),
+    graph: str | Path = GRAPH,
+    world_file: Path | None = None,
+    repeat_of: str | None = None,
+) -> int:
     """Run the closed loop headless and write the run folder (see the module's docstring);
-    returns 0, or 128 + the signal that stopped it."""
+    returns 0, or 128 + the signal that stopped it. A repeat (``cpgflow run --from``) gives the
+    copies of the ``graph`` and ``world_file`` in the folder it repeats (the world whatever
+    ``--set`` says: the sets chose it the first time)."""
     ticks, seconds = getattr(args, "ticks", None), args.seconds
     if ticks is not None and seconds is not None:
         raise CommandLineError(f"--ticks {ticks}: give --ticks or --seconds, not both")
@@ -59,14 +69,18 @@ def main_job(args: argparse.Namespace, sets: Sequence[tuple[str, Any]] = ()) -> 
             if exc.where is None:  # no such world (a world file's own error names its line)
                 raise option_error("--world", args.world, exc.message) from None
             raise
-    g = closed_loop_graph(world=args.world or MAIN_WORLD, seed=args.seed, gui=args.gui)
+    g = closed_loop_graph(world=args.world or MAIN_WORLD, seed=args.seed, gui=args.gui, path=graph)
     apply_sets(g, sets)
+    if world_file is not None:
+        g.set_param(P.WORLD, str(world_file))
     world = world_of(g)  # a bad world file is its located error, before the folder is touched
     out = writable_folder("--out", args.out or MAIN_OUT)  # a bad --out fails before the run
     folder = RunFolder(out, world.name, args)
+    folder.head["provenance"] = record("main", args, sets, g, param_value(g, P.WORLD), out, repeat_of)
 
     with g.build(seed=args.seed) as sim:
         n = ticks if ticks is not None else round((MAIN_SECONDS if seconds is None else seconds) / sim.dt)
+        folder.head["provenance"] |= {"ticks": n, "dt": sim.dt}
         folder.start(n, sim.dt)
         start = time.perf_counter()
         with StopOnSignal() as stop:
