@@ -73,7 +73,12 @@ class Port:
 
     @property
     def type_str(self) -> str:
-        return self.dtype + (f"[{','.join(map(str, self.shape))}]" if self.shape else "")
+        return type_str(self.dtype, self.shape)
+
+
+def type_str(dtype: str, shape: tuple[int, ...]) -> str:
+    """``float64``, ``float64[18]``, ``int64[126,2]``: how ports and states show their type."""
+    return dtype + (f"[{','.join(map(str, shape))}]" if shape else "")
 
 
 def In(
@@ -341,14 +346,32 @@ class Block:
 
     def describe(self) -> dict[str, Any]:
         """Ports, parameters and states, as `cpgflow blocks` prints them."""
+        # a block with a resource (a robot) starts from what the resource reads: not known here
+        init = self.initial_state() if type(self).open_resource is Block.open_resource else {}
         return {
             "type": self.type_name,
             "doc": (type(self).__doc__ or "").strip().splitlines()[0] if type(self).__doc__ else "",
             "inputs": [port_dict(p) for p in self.input_ports()],
             "outputs": [port_dict(p) for p in self.output_ports()],
-            "states": [s.name for s in self.state_vars()],
+            "states": [self._state_dict(s, init.get(s.name)) for s in self.state_vars()],
             "feedthrough": sorted(self.feedthrough()),
         }
+
+    @staticmethod
+    def _state_dict(s: State, init: np.ndarray | None) -> dict[str, Any]:
+        """A state as `cpgflow blocks` shows it: name, type, initial value of the first instance
+        (one number when every element starts equal, the values when there are at most 8, else
+        ``"varies"``; none for a block whose resource gives it), doc."""
+        d: dict[str, Any] = {"name": s.name, "type": type_str(s.dtype, s.shape)}
+        if init is not None:
+            first = init[0].reshape(-1)[:1]
+            if init[0].size and (init[0] == first).all():
+                d["initial"] = first.item()
+            else:
+                d["initial"] = init[0].tolist() if init[0].size <= 8 else "varies"
+        if s.doc:
+            d["doc"] = s.doc
+        return d
 
     def __repr__(self) -> str:
         args = ", ".join(f"{k}={v!r}" for k, v in self.explicit_params().items())

@@ -501,7 +501,8 @@ def _blocks(args: argparse.Namespace) -> int:
         )
         print(f"  {'params':8s} {params}")
         if info.get("states"):
-            print(f"  {'states':8s} {', '.join(info['states'])}")
+            states = ", ".join(f"{s['name']}: {s['type']}" for s in info["states"])
+            print(f"  {'states':8s} {states}")
         if info.get("feedthrough"):
             print(f"  {'feedthrough':8s} {', '.join(info['feedthrough'])}")
         print(f"  {'from':8s} {info['module']}")
