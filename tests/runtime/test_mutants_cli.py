@@ -39,7 +39,7 @@ def test_blocks_prints_ports_params_feedthrough_and_module_of_a_type(capsys):
 def test_blocks_prints_states_and_a_literal_type_without_the_typing_prefix(capsys):
     assert main(["blocks", "HysteresisNeuron", "Constant"]) == 0
     out, _ = lines(capsys)
-    assert "  states   y" in out
+    assert "  states   y: float64" in out
     assert "  inputs   -" in out  # Constant has none
     dtype = "dtype: Literal['float64', 'int64', 'bool'] = 'float64'"
     assert f"  params   shape: list = [], value: float = 0.0, {dtype}" in out
