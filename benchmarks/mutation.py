@@ -32,8 +32,9 @@ results go to ``--results`` (default /tmp/cpgflow-mutation-results/seedS.json).
 mutmut names a mutant by its file's path and the tests import ``cpgflow.blocks.selector``, not
 ``blocks.selector`` (the folders are mapped onto the namespace only by the installation). So the
 script stages a tree laid out as the installed namespace, ``STAGE/cpgflow/{runtime,blocks,...}``
-plus ``tests/`` and the files the tests read, copied from the current working tree each run (the
-old stage, its mutants and stats are deleted first), with ``benchmarks/mutmut.cfg`` as its
+plus ``tests/`` and the files the tests read, exported from a commit (``--rev``, default HEAD;
+``--rev WORKTREE``: the working tree) each run (the old stage, its mutants and stats are deleted
+first), with ``benchmarks/mutmut.cfg`` as its
 setup.cfg, and runs ``mutmut run`` there: mutmut's copy of ``cpgflow/`` comes first on
 ``sys.path``, ahead of the editable install's finder, so the tests import the mutated code (a run
 in which no test covers any mutant stops with mutmut's own error). Nothing in the working tree is
@@ -147,27 +148,52 @@ EQUIVALENT: dict[str, tuple[str, str]] = {
 }
 
 
-def stage(dest: Path) -> None:
-    """The tree mutmut runs in: the packages under cpgflow/, the tests and what they read."""
+_CHILDREN_IMPORT_THE_MUTANTS = """
+
+# appended by benchmarks/mutation.py in its stage only
+import os as _os  # noqa: E402
+from pathlib import Path as _Path  # noqa: E402
+
+_os.environ["PYTHONPATH"] = _os.pathsep.join(
+    p for p in (str(_Path(__file__).resolve().parents[1]), _os.environ.get("PYTHONPATH")) if p
+)
+"""
+
+
+def stage(dest: Path, rev: str | None) -> None:
+    """The tree mutmut runs in: the packages under cpgflow/, the tests and what they read, from
+    commit ``rev`` (``git archive``: what was committed, whatever the working tree holds), or
+    from the working tree when ``rev`` is None."""
     if dest.exists():
         shutil.rmtree(dest)
+    src = ROOT
+    if rev is not None:
+        src = dest.with_name(dest.name + "-src")
+        shutil.rmtree(src, ignore_errors=True)
+        src.mkdir(parents=True)
+        archive = subprocess.run(["git", "archive", rev], cwd=ROOT, capture_output=True, check=True).stdout
+        subprocess.run(["tar", "-x", "-C", str(src)], input=archive, check=True)
     ignore = shutil.ignore_patterns("__pycache__", "*.pyc")
     for pkg in PACKAGES:
-        shutil.copytree(ROOT / pkg, dest / "cpgflow" / pkg, ignore=ignore)
-    shutil.copytree(ROOT / "tests", dest / "tests", ignore=ignore)
-    shutil.copytree(ROOT / "examples", dest / "examples", ignore=ignore)
+        shutil.copytree(src / pkg, dest / "cpgflow" / pkg, ignore=ignore)
+    shutil.copytree(src / "tests", dest / "tests", ignore=ignore)
+    shutil.copytree(src / "examples", dest / "examples", ignore=ignore)
     (dest / "docs").mkdir()
-    shutil.copy2(ROOT / "docs" / "controller.md", dest / "docs" / "controller.md")
+    shutil.copy2(src / "docs" / "controller.md", dest / "docs" / "controller.md")
     for name in ("README.md", "pyproject.toml"):  # pytest's options and markers live in pyproject
-        shutil.copy2(ROOT / name, dest / name)
-    shutil.copy2(ROOT / "benchmarks" / "mutmut.cfg", dest / "setup.cfg")
+        shutil.copy2(src / name, dest / name)
+    shutil.copy2(src / "benchmarks" / "mutmut.cfg", dest / "setup.cfg")
+    # A test that runs ``cpgflow`` in a subprocess must import the mutated code too (mutmut's
+    # trampolines read the active mutant from MUTANT_UNDER_TEST, which the child inherits): the
+    # staged conftest puts mutmut's copy (tests/../, the mutants folder) on the children's
+    # PYTHONPATH. Not mutmut's own environment: a PYTHONPATH entry that does not exist yet when
+    # mutmut starts is cached by the import system as a dead path, and nothing would be mutated.
+    with (dest / "tests" / "conftest.py").open("a", encoding="utf-8") as f:
+        f.write(_CHILDREN_IMPORT_THE_MUTANTS)
 
 
 def mutmut(stage_dir: Path, *args: str) -> subprocess.CompletedProcess:
-    # a test that runs ``cpgflow`` in a subprocess must import the mutated code too: mutmut's
-    # trampolines read the active mutant from MUTANT_UNDER_TEST, which the subprocess inherits
-    path = os.pathsep.join(p for p in (str(stage_dir / "mutants"), os.environ.get("PYTHONPATH")) if p)
-    env = {**os.environ, "PYTHONDONTWRITEBYTECODE": "1", "PYTHONPATH": path}
+    env = {**os.environ, "PYTHONDONTWRITEBYTECODE": "1"}
     # started in the background by a shell (``cmd &``), SIGINT is ignored and the child would
     # inherit that: the tests of Ctrl-C handling need it delivered
     restore = lambda: signal.signal(signal.SIGINT, signal.SIG_DFL)  # noqa: E731
@@ -181,7 +207,7 @@ def import_time(stage_dir: Path, name: str) -> int:
     tests see the mutant, since the active mutant is read when the trampolines are imported.
     pytest's exit code: 0 survived, 1 (a test failed), 2 (collection failed: the import broke)
     and 3 killed; 5 (nothing collected) stays "no tests"."""
-    cfg = (ROOT / "benchmarks" / "mutmut.cfg").read_text(encoding="utf-8")
+    cfg = (stage_dir / "setup.cfg").read_text(encoding="utf-8")
     selection = cfg.split("pytest_add_cli_args_test_selection =", 1)[1].split("pytest_add_cli_args =")[0]
     args = [ln.strip() for ln in selection.splitlines() if ln.strip() and not ln.lstrip().startswith("#")]
     mutants = stage_dir / "mutants"
@@ -318,6 +344,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument(
         "--sample-from", type=Path, nargs="*", default=[], help="also run the samples of these results files"
     )
+    ap.add_argument(
+        "--rev", default="HEAD", help="the commit to score (git archive), or WORKTREE for the working tree"
+    )
     ap.add_argument("--jobs", type=int, default=2, help="mutmut's --max-children")
     ap.add_argument("--report-only", action="store_true", help="print the score of the last run")
     ap.add_argument("--survivors", action="store_true", help="list the surviving mutants")
@@ -335,7 +364,7 @@ def main(argv: list[str] | None = None) -> int:
             codes = {m: kept.get(m) if codes[m] is None else codes[m] for m in sample["mutants"]}
             save_results(args.results, sample["seed"], population, codes, function_hashes(args.stage))
     elif args.sample or args.sample_from:
-        stage(args.stage)
+        stage(args.stage, None if args.rev == "WORKTREE" else args.rev)
         codes = generate(args.stage, args.jobs)
         population = len(codes)
         t_generate = time.perf_counter() - start
@@ -378,7 +407,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"wall time {time.perf_counter() - start:.0f} s")
         return 0
     else:
-        stage(args.stage)
+        stage(args.stage, None if args.rev == "WORKTREE" else args.rev)
         names = [f"cpgflow.{Path(f).with_suffix('').as_posix().replace('/', '.')}.*" for f in args.only]
         code = mutmut(args.stage, "run", "--max-children", str(args.jobs), *names).returncode
         if code:
