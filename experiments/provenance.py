@@ -86,10 +86,10 @@ def sha256(path: Path) -> str:
     return hashlib.sha256(path.read_bytes()).hexdigest()
 
 
-def copy_graph(graph: Graph, world_file: Path | None, out: Path) -> dict[str, Any]:
-    """Copy the YAML files of ``graph`` (and ``world_file``) into ``out/graph/``; their record:
-    the top file, the world file, each copied file with its sha256 (or why nothing was copied)."""
-    folder = out / GRAPH_DIR
+def copy_graph(graph: Graph, world_file: Path | None, folder: Path) -> dict[str, Any]:
+    """Copy the YAML files of ``graph`` (and ``world_file``) into ``folder`` (a run folder's
+    ``graph/``), replacing what it held; their record: the folder's name, the top file, the
+    world file, each copied file with its sha256 (or why nothing was copied)."""
     shutil.rmtree(folder, ignore_errors=True)
     try:
         files = graph_files(graph)
@@ -100,7 +100,7 @@ def copy_graph(graph: Graph, world_file: Path | None, out: Path) -> dict[str, An
     for rel, src in files.items():
         (folder / rel).parent.mkdir(parents=True, exist_ok=True)
         shutil.copyfile(src, folder / rel)
-    record: dict[str, Any] = {"copied": True, "folder": GRAPH_DIR, "file": next(iter(files), None)}
+    record: dict[str, Any] = {"copied": True, "folder": folder.name, "file": next(iter(files), None)}
     if world_file is not None:
         record["world_file"] = f"{WORLD_DIR}/{world_file.name}"
     record["files"] = {rel: {"from": str(src), "sha256": sha256(folder / rel)} for rel, src in files.items()}
@@ -158,22 +158,24 @@ def record(
     sets: Sequence[tuple[str, Any]] = (),
     graph: Graph | None = None,
     world: str | None = None,
-    out: Path | None = None,
+    copy_to: Path | None = None,
     repeat_of: str | None = None,
 ) -> dict[str, Any]:
-    """The provenance of a run of ``job``; with ``graph`` and ``out``, the graph's files (and the
-    world's, ``world``) are copied into ``out/graph/``."""
+    """The provenance of a run of ``job``; with ``graph`` and ``copy_to``, the graph's files (and
+    the file of ``world``) are copied into the folder ``copy_to``."""
     prov: dict[str, Any] = {"format": FORMAT, "job": job}
     if repeat_of is not None:
         prov["repeat_of"] = repeat_of
     prov |= {
-        "sets": applied_sets(graph, sets) if graph is not None else [{"given": s} for s in args.set],
+        "sets": applied_sets(graph, sets)
+        if graph is not None
+        else [{"given": s} for s in getattr(args, "set", [])],
         "seed": args.seed,
         "world": world,
     }
-    if graph is not None and out is not None:
+    if graph is not None and copy_to is not None:
         wf = world_file(world) if world is not None else None
-        prov["graph"] = copy_graph(graph, wf, out)
+        prov["graph"] = copy_graph(graph, wf, copy_to)
     prov["nonfinite"] = getattr(args, "nonfinite", "raise")
     prov["versions"] = versions()
     return prov

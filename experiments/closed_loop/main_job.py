@@ -23,7 +23,7 @@ import math
 import shutil
 import sys
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
@@ -36,7 +36,7 @@ from cpgflow.runtime.files import write_atomic
 from cpgflow.runtime.interrupt import StopOnSignal
 from cpgflow.runtime.recording import RecordingWriter
 
-from ..provenance import record
+from ..provenance import GRAPH_DIR, record
 from . import paths as P
 from .graph import GRAPH, closed_loop_graph, param_value, world_of
 from .metrics import summary
@@ -76,12 +76,18 @@ def main_job(
     world = world_of(g)  # a bad world file is its located error, before the folder is touched
     out = writable_folder("--out", args.out or MAIN_OUT)  # a bad --out fails before the run
     folder = RunFolder(out, world.name, args)
-    folder.head["provenance"] = record("main", args, sets, g, param_value(g, P.WORLD), out, repeat_of)
 
     with g.build(seed=args.seed) as sim:
         n = ticks if ticks is not None else round((MAIN_SECONDS if seconds is None else seconds) / sim.dt)
-        folder.head["provenance"] |= {"ticks": n, "dt": sim.dt}
-        folder.start(n, sim.dt)
+        world_param = param_value(g, P.WORLD)
+        folder.start(
+            n,
+            sim.dt,
+            lambda: (
+                record("main", args, sets, g, world_param, out / GRAPH_DIR, repeat_of)
+                | {"ticks": n, "dt": sim.dt}
+            ),
+        )
         start = time.perf_counter()
         with StopOnSignal() as stop:
             try:
@@ -124,11 +130,14 @@ class RunFolder:
             "command": getattr(args, "argv", None) or sys.argv,
         }
 
-    def start(self, ticks: int, dt: float) -> None:
-        """Remove the previous run's files and say ``running``."""
+    def start(self, ticks: int, dt: float, provenance: Callable[[], dict[str, Any]] | None = None) -> None:
+        """Remove the previous run's files and say ``running`` (with the run's ``provenance()``,
+        which copies the graph into the folder: after the previous run's files are gone)."""
         for name in (RECORDING, SUMMARY, *FIGURES):
             (self.out / name).unlink(missing_ok=True)
         shutil.rmtree(self.out / f"{RECORDING}.partial", ignore_errors=True)
+        if provenance is not None:
+            self.head["provenance"] = provenance()
         self.head["started"] = datetime.now(UTC).isoformat(timespec="seconds")
         self.head["ticks_planned"] = ticks
         self.head["seconds_planned"] = ticks * dt
@@ -165,10 +174,14 @@ def write_run(
     out: Path, rec: Recording, world, args: argparse.Namespace, status: str, wall: float
 ) -> dict[str, Any]:
     """The run folder of an in-memory recording ``rec``: the recording, its summary (with
-    ``status``, the world, the seed, the wall time) and the three figures; returns the summary."""
+    ``status``, the world, the seed, the command and its provenance, the wall time) and the three
+    figures; returns the summary."""
     out.mkdir(parents=True, exist_ok=True)
     rec.save(out / RECORDING)
-    return write_summary(out, rec, world, {"world": world.name, "seed": args.seed}, status, wall)
+    head = {"world": world.name, "seed": args.seed, "command": getattr(args, "argv", None) or sys.argv}
+    job = f"experiment {getattr(args, 'experiment', '')}".strip()
+    head["provenance"] = record(job, args, world=getattr(args, "world", None))  # its graph: the job's own
+    return write_summary(out, rec, world, head, status, wall)
 
 
 def write_summary(

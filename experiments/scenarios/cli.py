@@ -53,14 +53,17 @@ def main(args: argparse.Namespace) -> int:
     from cpgflow.runtime.commands import writable_folder
     from cpgflow.runtime.files import write_atomic
 
-    from ..closed_loop import GRAPH
+    from ..closed_loop import GRAPH, param_value
+    from ..closed_loop.paths import WORLD
+    from ..provenance import record
 
     if args.name not in SCENARIOS:
         close = difflib.get_close_matches(args.name, list(SCENARIOS), n=1)
         hint = f" — did you mean '{close[0]}'?" if close else f" (scenarios: {', '.join(SCENARIOS)})"
         raise CommandLineError(f"scenario {args.name}: no such scenario{hint}")
     sets = parse_set(args.set)
-    apply_sets(Graph.load(GRAPH), sets)  # a bad --set is the command line's error, before any physics
+    # a bad --set is the command line's error, before any physics
+    checked = apply_sets(Graph.load(GRAPH).set_param(WORLD, SCENARIOS[args.name].world), sets)
     writable_folder("--out", args.out)  # before the run: a bad --out fails at once
     stem = f"{args.name}" if args.seed == 0 else f"{args.name}_seed{args.seed}"
     npz = args.out / f"{stem}.npz" if args.recording else None
@@ -76,6 +79,8 @@ def main(args: argparse.Namespace) -> int:
         )
         return stop.exit_code
     v = verdict(run)
+    world = param_value(checked, WORLD)
+    v["provenance"] = record(f"scenario {args.name}", args, sets, checked, world, args.out / f"{stem}.graph")
     write_atomic(args.out / f"{stem}.json", json.dumps(v, indent=2) + "\n")
     plot_run(run, args.out / f"{stem}.png", v)
     print(json.dumps({k: v[k] for k in ("scenario", "passed", "measured", "seed")}))

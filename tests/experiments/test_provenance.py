@@ -198,3 +198,23 @@ def test_graph_files_are_the_includes_as_named(tmp_path):
     shutil.copy(tmp_path / "sub" / "inner.yaml", tmp_path.parent / "x" / "inner.yaml")
     with pytest.raises(ValueError, match="outside its graph's folder"):
         graph_files(Graph.load(tmp_path / "out.yaml"))
+
+
+@pytest.mark.slow
+def test_a_scenario_verdict_records_its_provenance(tmp_path, monkeypatch, capsys):
+    from dataclasses import replace
+
+    from cpgflow.experiments.scenarios.model import SCENARIOS
+
+    monkeypatch.setitem(SCENARIOS, "level_floor", replace(SCENARIOS["level_floor"], seconds=1.0))
+    argv = ["scenario", "level_floor", "--seed", "2", "--set", SETS[0], "--out", str(tmp_path), "-q"]
+    assert main(argv) in (0, 1)  # a verdict on 1 s, whatever it is
+    prov = json.loads((tmp_path / "level_floor_seed2.json").read_text())["provenance"]
+    assert prov["job"] == "scenario level_floor" and prov["seed"] == 2 and prov["world"] == "scenario_level"
+    assert prov["sets"][0]["given"] == SETS[0] and prov["sets"][0]["runs"] == 4
+    assert prov["versions"]["cpgflow"] == version("cpgflow")
+    graph = prov["graph"]
+    assert graph["folder"] == "level_floor_seed2.graph" and graph["world_file"] == "world/scenario_level.yaml"
+    copy = tmp_path / graph["folder"] / graph["world_file"]
+    assert copy.read_bytes() == (WORLDS_DIR / "scenario_level.yaml").read_bytes()
+    assert (tmp_path / graph["folder"] / graph["file"]).is_file()
