@@ -10,8 +10,11 @@ from __future__ import annotations
 import subprocess
 
 from ..errors import GraphError
-from .model import Box, Diagram, depth
-from .style import CLUSTER_FILLS, DELAY_MARK, DELAY_WIRE, GREY, STATEFUL, WIRE, colours
+from .model import Box, Diagram, depth, legend
+from .style import CLUSTER_FILLS, DELAY_MARK, DELAY_WIRE, GREY, MEANING, STATEFUL, WIRE, colours
+
+LEGEND_COLUMNS = 4  # legend entries per row
+LEGEND_HEAD = '<font point-size="9">Legend</font>'
 
 
 def source(d: Diagram) -> str:
@@ -21,7 +24,7 @@ def source(d: Diagram) -> str:
     out = [
         f"digraph {_q(d.title)} {{",
         f'  graph [rankdir=LR, newrank=true, nodesep=0.25, ranksep=0.6, fontname="Helvetica", '
-        f"fontsize=13, labelloc=t, labeljust=l, label={_q(d.title)}];",
+        f"fontsize=13, labelloc=t, labeljust=l, label=<{_title(d)}>];",
         '  node [shape=plain, fontname="Helvetica", fontsize=10];',
         f'  edge [fontname="Helvetica", fontsize=9, color="{WIRE}", arrowsize=0.6];',
     ]
@@ -63,9 +66,42 @@ def run(text: str, fmt: str) -> bytes:
     return proc.stdout
 
 
+def _title(d: Diagram) -> str:
+    """The graph's label: its title over the legend, as an HTML-like table."""
+    cells = [
+        f'<td>{_sample(k)}</td><td align="left"><font point-size="10">{_h(MEANING[k])}</font></td>'
+        for k in legend(d)
+    ]
+    rows = ["".join(cells[i : i + LEGEND_COLUMNS]) for i in range(0, len(cells), LEGEND_COLUMNS)]
+    return (
+        f'<table border="0" cellspacing="2" cellpadding="1"><tr><td colspan="{2 * LEGEND_COLUMNS}" '
+        f'align="left"><b>{_h(d.title)}</b></td></tr>'
+        + "".join(f"<tr><td>{LEGEND_HEAD if i == 0 else ''}</td>{r}</tr>" for i, r in enumerate(rows))
+        + "</table>"
+    )
+
+
+def _sample(key: str) -> str:
+    """The mark of a legend entry, as an HTML-like label cell's content."""
+    if key in ("wire", "delay wire"):
+        color = DELAY_WIRE if key == "delay wire" else WIRE
+        return f'<font color="{color}">{"- - -" if key == "delay wire" else "———"}&gt;</font>'
+    if key == "const":
+        return f'<font color="{GREY}">x=1</font>'
+    fill, stroke = colours("input" if key == "terminal" else key)
+    if key == "cluster":
+        fill, stroke = CLUSTER_FILLS[0], "#aaaaaa"
+    look = ' style="rounded"' if key in (*STATEFUL, "terminal", "cluster", "subgraph") else ""
+    border = 2 if key in STATEFUL else 1
+    return (
+        f'<table border="{border}" cellborder="0" cellspacing="0" bgcolor="{fill}" color="{stroke}"{look}>'
+        '<tr><td width="22" height="8"></td></tr></table>'
+    )
+
+
 def _label(box: Box) -> str:
     fill, stroke = colours(box.kind)
-    look = ' style="rounded"' if box.kind in STATEFUL or box.terminal else ""
+    look = ' style="rounded"' if box.kind in STATEFUL or box.terminal or box.closed else ""
     border = 2 if box.kind in STATEFUL else 1
     head = (
         f'<table border="{border}" cellborder="0" cellspacing="0" cellpadding="2" '

@@ -11,10 +11,10 @@ import networkx as nx
 from .model import Box, Diagram, Wire, common, depth, inside, parent
 
 MARGIN, TITLE_HEAD = 16.0, 34.0
-EDGE = 36.0  # left and right of the outer layers, for wires that turn back there
+EDGE = 28.0  # left and right of the outer layers, for wires that turn back there
 HEAD, ROW = 32.0, 14.0  # a block's title band, one port row
 PAD, CLUSTER_HEAD = 12.0, 22.0
-GAP_X, GAP_Y, LANE_GAP = 64.0, 14.0, 8.0
+GAP_X, GAP_Y, LANE_GAP = 44.0, 14.0, 8.0
 MIN_COL = 24.0
 ARROW = 7.0
 ROUNDS = 12  # barycentre passes; the layout settles well before this on the graphs we draw
@@ -24,20 +24,20 @@ Segment = tuple[Point, ...]  # (point,) a line to it, (c1, c2, point) a cubic cu
 Key = tuple[str, str]  # what is stacked in a layer: ("n", box or lane) or ("c", cluster prefix)
 
 
-def _text_width(text: str, size: float, bold: bool = False) -> float:
+def text_width(text: str, size: float, bold: bool = False) -> float:
     # an estimate good enough for sans-serif: the layout must not depend on installed fonts
     return len(text) * size * (0.66 if bold else 0.6)
 
 
 def _box_size(box: Box) -> tuple[float, float]:
     if box.terminal:
-        return max(40.0, _text_width(box.title, 10) + 22), 22.0
+        return max(40.0, text_width(box.title, 10) + 22), 22.0
     ports = (
-        max((_text_width(p.label, 9) for p in box.ins), default=0)
-        + max((_text_width(p.label, 9) for p in box.outs), default=0)
+        max((text_width(p.label, 9) for p in box.ins), default=0)
+        + max((text_width(p.label, 9) for p in box.outs), default=0)
         + 24
     )
-    w = max(_text_width(box.title, 11, True), _text_width(box.subtitle, 9), ports, 48) + 16
+    w = max(text_width(box.title, 11, True), text_width(box.subtitle, 9), ports, 48) + 16
     return w, HEAD + max(len(box.ins), len(box.outs)) * ROW + 6
 
 
@@ -140,7 +140,7 @@ class Layout:
                 c = parent(c)
         for c, label in self.d.clusters.items():  # a cluster's label must fit inside it
             lo, hi = self.span[("c", c)]
-            need = _text_width(label, 10, True) + 2 * PAD * depth(c)
+            need = text_width(label, 10, True) + 2 * PAD * depth(c)
             have = sum(width[lo : hi + 1]) + GAP_X * (hi - lo)
             width[hi] += max(0.0, need - have)
         self.col_w = width

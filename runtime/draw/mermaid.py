@@ -3,8 +3,8 @@ labelled 'out→in'."""
 
 from __future__ import annotations
 
-from .model import Diagram
-from .style import DELAY_MARK, STATEFUL, colours
+from .model import Diagram, legend
+from .style import DELAY_MARK, MEANING, STATEFUL, colours
 
 
 def source(d: Diagram) -> str:
@@ -38,6 +38,7 @@ def source(d: Diagram) -> str:
         arrow = "-.->" if w.delay else "-->"
         label = f'|"{_m(ports)}"|' if ports else ""
         out.append(f"  {ids[w.src]} {arrow}{label} {ids[w.dst]}")
+    out += _legend(d)
     for kind in dict.fromkeys(b.kind for b in d.boxes.values()):
         fill, stroke = colours(kind)
         out.append(f"  classDef {kind or 'block'} fill:{fill},stroke:{stroke}")
@@ -47,3 +48,26 @@ def source(d: Diagram) -> str:
 def _m(text: str) -> str:
     """Text in a quoted Mermaid label: its quote, entity and markup characters as entity codes."""
     return "".join(f"#{ord(c)};" if c in '"#&<>' else c for c in " ".join(text.splitlines()))
+
+
+def _legend(d: Diagram) -> list[str]:
+    """The legend as a subgraph: a sample node of each kind of box, a sample link of each wire."""
+    out = ['  subgraph legend["Legend"]', "    direction LR"]
+    links = []
+    for i, key in enumerate(legend(d)):
+        text = _m(MEANING[key])
+        if key in ("wire", "delay wire"):
+            arrow = "-.->" if key == "delay wire" else "-->"
+            out.append(f'    k{i}a[" "]:::legend')
+            out.append(f'    k{i}b[" "]:::legend')
+            links.append(f'  k{i}a {arrow}|"{text}"| k{i}b')
+        elif key in ("const", "cluster"):
+            out.append(f'    k{i}["{text}"]:::legend')
+        else:
+            shape = '("{}")' if key in STATEFUL else '(["{}"])' if key == "terminal" else '["{}"]'
+            cls = (
+                next(b.kind for b in d.boxes.values() if b.terminal) if key == "terminal" else key or "block"
+            )
+            out.append(f"    k{i}{shape.format(text)}:::{cls}")
+    out.append("  end")
+    return [*out, *links, "  classDef legend fill:#ffffff,stroke:#cccccc"]

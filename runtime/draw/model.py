@@ -8,13 +8,15 @@ the previous tick.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from .style import MEANING
+
 if TYPE_CHECKING:
-    from ..flatten import Source
+    from ..flatten import FlatGraph, Source
     from ..graph import Graph
 
 
@@ -41,6 +43,11 @@ class Box:
     def terminal(self) -> bool:
         return self.kind in ("input", "output")
 
+    @property
+    def closed(self) -> bool:
+        """A subgraph drawn as one box (``depth``): its inputs and outputs are its ports."""
+        return self.kind == "subgraph"
+
     def ref(self, side: str, index: int) -> str:
         """How a graph file names this port ('post.hyst.a', 'inputs.x', 'outputs.y')."""
         if self.terminal:
@@ -58,11 +65,23 @@ class Wire:
 
 
 @dataclass
+class Closed:
+    """How a subgraph is drawn as one box: the box, what drives each of its input ports (the
+    box and output port, with its delay; None for a constant or an undriven input), and which of
+    its output ports shows each output port of a block inside it."""
+
+    box: Box
+    feeds: list[tuple[str, int, bool] | None]
+    exits: dict[tuple[str, int], int]
+
+
+@dataclass
 class Diagram:
     title: str
     boxes: dict[str, Box]
     wires: list[Wire]
     clusters: dict[str, str]  # dotted prefix -> label, for the subgraphs that hold blocks
+    closed: dict[str, Closed] = field(default_factory=dict)  # every cluster, drawn as one box
 
     def tip(self, w: Wire) -> str:
         src, dst = self.boxes[w.src].ref("out", w.src_port), self.boxes[w.dst].ref("in", w.dst_port)
@@ -83,8 +102,10 @@ class Diagram:
         return members
 
 
-def diagram(graph: Graph) -> Diagram:
-    """The diagram of ``graph``, which is validated (and flattened) first."""
+def diagram(graph: Graph, levels: int | None = None) -> Diagram:
+    """The diagram of ``graph``, which is validated (and flattened) first. ``levels`` draws that
+    many levels of nesting: the graph's own blocks are level 1, and a subgraph at level
+    ``levels`` is one box with its inputs and outputs as ports (None: every subgraph open)."""
     flat = graph.validate()
     boxes: dict[str, Box] = {}
     for name in flat.inputs:
@@ -111,22 +132,14 @@ def diagram(graph: Graph) -> Diagram:
         title = f"{name}={short(src.value)}" if src.kind == "const" else name
         boxes[f"output:{name}"] = Box(f"output:{name}", title, "", "output", "", [Port(name, "")], [])
 
-    def source(src: Source) -> tuple[str, int, bool] | None:
-        if src.kind == "block":
-            fb = flat.blocks[src.name]
-            return src.name, list(fb.out_ports).index(src.port), fb.out_ports[src.port].state is not None
-        if src.kind == "input":
-            return f"input:{src.name}", 0, False
-        return None
-
     wires = []
     for name, fb in flat.blocks.items():
         for i, port in enumerate(fb.in_ports):
-            found = source(fb.inputs[port]) if port in fb.inputs else None
+            found = _source(flat, fb.inputs[port]) if port in fb.inputs else None
             if found:
                 wires.append(Wire(found[0], found[1], name, i, found[2]))
     for name, src in flat.outputs.items():
-        found = source(src)
+        found = _source(flat, src)
         if found:
             wires.append(Wire(found[0], found[1], f"output:{name}", 0, found[2]))
     clusters = {
@@ -134,7 +147,87 @@ def diagram(graph: Graph) -> Diagram:
         for p, label in flat.clusters.items()
         if p and any(inside(b.cluster, p) for b in boxes.values())
     }
-    return Diagram(graph.label, boxes, wires, clusters)
+    d = Diagram(graph.label, boxes, wires, clusters)
+    d.closed = {c: _closed(flat, d, c) for c in clusters}
+    return d if levels is None else collapse(d, {c for c in clusters if depth(c) == levels})
+
+
+def _source(flat: FlatGraph, src: Source | None) -> tuple[str, int, bool] | None:
+    """The box and output port a value comes from, and whether it shows a state; None for a
+    constant."""
+    if src is not None and src.kind == "block":
+        fb = flat.blocks[src.name]
+        return src.name, list(fb.out_ports).index(src.port), fb.out_ports[src.port].state is not None
+    if src is not None and src.kind == "input":
+        return f"input:{src.name}", 0, False
+    return None
+
+
+def _closed(flat: FlatGraph, d: Diagram, prefix: str) -> Closed:
+    """Subgraph ``prefix`` as one box: its file's inputs and outputs as ports, and a port named
+    by its dotted path for a wire that reaches inside without one (a probe-style reference)."""
+    scope = flat.top
+    for part in prefix.split("."):
+        scope = scope.subscopes[part]
+    ins: list[Port] = []
+    feeds: list[tuple[str, int, bool] | None] = []
+    for name in scope.graph.inputs:
+        src = scope.bindings.get(name)
+        const = src is not None and src.kind == "const"
+        ins.append(Port(name, f"{name}={short(src.value)}" if const else name, const))
+        feeds.append(_source(flat, src))
+    outs: list[Port] = []
+    exits: dict[tuple[str, int], int] = {}
+    for name, ref in scope.graph.outputs.items():
+        found = _source(flat, scope.resolve(ref, None))
+        outs.append(Port(name, name))
+        if found and inside(d.boxes[found[0]].cluster, prefix):
+            exits.setdefault(found[:2], len(outs) - 1)
+    fed = {f[:2] for f in feeds if f}
+    for w in d.wires:
+        src_in, dst_in = inside(d.boxes[w.src].cluster, prefix), inside(d.boxes[w.dst].cluster, prefix)
+        if src_in and not dst_in and (w.src, w.src_port) not in exits:
+            exits[(w.src, w.src_port)] = len(outs)
+            outs.append(Port(*[d.boxes[w.src].ref("out", w.src_port)[len(prefix) + 1 :]] * 2))
+        elif dst_in and not src_in and (w.src, w.src_port) not in fed:
+            fed.add((w.src, w.src_port))
+            ins.append(Port(*[d.boxes[w.dst].ref("in", w.dst_port)[len(prefix) + 1 :]] * 2))
+            feeds.append((w.src, w.src_port, w.delay))
+    blocks = sum(1 for b in d.boxes.values() if not b.terminal and inside(b.cluster, prefix))
+    subtitle = f"{scope.graph.label} · {blocks} block{'s' if blocks != 1 else ''}"
+    box = Box(prefix, prefix.rpartition(".")[2], subtitle, "subgraph", parent(prefix), ins, outs)
+    return Closed(box, feeds, exits)
+
+
+def collapse(d: Diagram, shut: set[str]) -> Diagram:
+    """``d`` with the subgraphs ``shut`` drawn as one box each (what is inside them hidden)."""
+    owner: dict[str, str] = {}
+    for box in d.boxes.values():
+        outer = [c for c in shut if inside(box.cluster, c)]
+        if outer:
+            owner[box.id] = min(outer, key=depth)
+    boxes: dict[str, Box] = {}
+    for box in d.boxes.values():  # a closed subgraph stands where its first block stood
+        c = owner.get(box.id)
+        if c is None:
+            boxes[box.id] = box
+        elif c not in boxes:
+            boxes[c] = d.closed[c].box
+
+    def end(box: str, port: int) -> tuple[str, int] | None:
+        c = owner.get(box)
+        if c is None:
+            return box, port
+        exit = d.closed[c].exits.get((box, port))
+        return None if exit is None else (c, exit)
+
+    wires = [(end(w.src, w.src_port), w.dst, w.dst_port, w.delay) for w in d.wires if w.dst not in owner]
+    for c in boxes:
+        if c in shut:
+            wires += [(end(f[0], f[1]), c, i, f[2]) for i, f in enumerate(d.closed[c].feeds) if f]
+    drawn = [Wire(*src, dst, port, delay) for src, dst, port, delay in wires if src is not None]
+    clusters = {c: label for c, label in d.clusters.items() if not any(inside(c, s) for s in shut)}
+    return Diagram(d.title, boxes, list(dict.fromkeys(drawn)), clusters, d.closed)
 
 
 def short(value: Any) -> str:
@@ -146,6 +239,16 @@ def short(value: Any) -> str:
     else:
         text = str(value)
     return text if len(text) <= 12 else text[:11] + "…"
+
+
+def legend(d: Diagram) -> list[str]:
+    """The marks ``d`` uses, as keys of :data:`style.MEANING`, in its order."""
+    used = {b.kind for b in d.boxes.values() if not b.terminal}
+    used |= {"cluster"} if d.clusters else set()
+    used |= {"terminal"} if any(b.terminal for b in d.boxes.values()) else set()
+    used |= {"const"} if any(p.const for b in d.boxes.values() for p in b.ins) else set()
+    used |= {"delay wire" if w.delay else "wire" for w in d.wires}
+    return [key for key in MEANING if key in used]
 
 
 # ----- clusters, by their dotted prefix ('' is the top level) ----------------------------------

@@ -5,9 +5,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from .layout import ARROW, HEAD, MARGIN, Layout, Point, Segment
-from .model import Box, depth
-from .style import CLUSTER_FILLS, DELAY_MARK, DELAY_WIRE, GREY, INK, STATEFUL, WIRE, colours
+from .layout import ARROW, HEAD, MARGIN, Layout, Point, Segment, text_width
+from .model import Box, depth, legend
+from .style import CLUSTER_FILLS, DELAY_MARK, DELAY_WIRE, GREY, INK, MEANING, STATEFUL, WIRE, colours
+
+LEGEND_ROW, SAMPLE = 20.0, 26.0  # a legend's row height, the width of a mark's sample
 
 
 @dataclass
@@ -107,7 +109,59 @@ def compose(lay: Layout) -> Scene:
         items.append(group)
     for box in d.boxes.values():
         items.append(_box_group(lay, box))
-    return Scene(d.title, lay.width, lay.total_height, items)
+    key, width, height = _legend(legend(d), lay.width, lay.total_height)
+    items.append(key)
+    return Scene(d.title, width, height, items)
+
+
+def _legend(keys: list[str], width: float, top: float) -> tuple[Group, float, float]:
+    """The legend below the diagram, its entries in rows as wide as the diagram (at least 480):
+    the group, and the scene's width and height with it."""
+    width = max(width, 480.0)
+    group = Group("legend", "legend", {"data-legend": ""}, [Text(MARGIN, top + 12, "Legend", 10, bold=True)])
+    x, y = MARGIN + 52, top
+    for k in keys:
+        w = SAMPLE + 8 + text_width(MEANING[k], 10) + 18
+        if x + w > width - MARGIN and x > MARGIN + 52:
+            x, y = MARGIN + 52, y + LEGEND_ROW
+        group.items += [*_sample(k, x, y + 4), Text(x + SAMPLE + 8, y + 12, MEANING[k], 10)]
+        x += w
+    return group, width, y + LEGEND_ROW + MARGIN
+
+
+def _sample(key: str, x: float, y: float) -> list[Item]:
+    """The mark of legend entry ``key``, SAMPLE wide and 11 high, at (x, y)."""
+    mid = y + 5.5
+    if key in ("wire", "delay wire"):
+        color = DELAY_WIRE if key == "delay wire" else WIRE
+        return [
+            Path((x, mid), [((x + SAMPLE - ARROW, mid),)], color, 1.2, key == "delay wire"),
+            Path(
+                (x + SAMPLE - ARROW, mid - 3.5),
+                [((x + SAMPLE, mid),), ((x + SAMPLE - ARROW, mid + 3.5),)],
+                color,
+                1.0,
+                fill=color,
+            ),
+        ]
+    if key == "const":
+        return [Rect(x, mid - 2.5, 5, 5, GREY, GREY, 0.5, 2.5), Text(x + 8, y + 9, "x=1", 9, GREY)]
+    if key == "cluster":
+        return [Rect(x, y, SAMPLE, 11, CLUSTER_FILLS[0], "#aaaaaa", 1.0, 4.0)]
+    if key == "terminal":
+        return [Rect(x, y, SAMPLE, 11, *colours("input"), 1.0, 5.5)]
+    stateful = key in STATEFUL
+    return [
+        Rect(
+            x,
+            y,
+            SAMPLE,
+            11,
+            *colours(key),
+            1.8 if stateful else 1.0,
+            4.0 if stateful or key == "subgraph" else 1.0,
+        )
+    ]
 
 
 def _box_group(lay: Layout, box: Box) -> Group:
@@ -128,7 +182,7 @@ def _box_group(lay: Layout, box: Box) -> Group:
         )
     stateful = box.kind in STATEFUL
     items: list[Item] = [
-        Rect(x, y, w, h, fill, stroke, 1.8 if stateful else 1.0, 8.0 if stateful else 3.0),
+        Rect(x, y, w, h, fill, stroke, 1.8 if stateful else 1.0, 8.0 if stateful or box.closed else 3.0),
         Text(x + w / 2, y + 15, box.title, 11, anchor="middle", bold=True),
         Text(x + w / 2, y + 27, box.subtitle, 9, "#666666", anchor="middle"),
         Path((x, y + HEAD), [((x + w, y + HEAD),)], stroke, 0.5),
@@ -141,4 +195,6 @@ def _box_group(lay: Layout, box: Box) -> Group:
             dx, anchor = (6, "start") if side == "in" else (-6, "end")
             items.append(Text(px + dx, py + 3.5, p.label, 9, color, anchor))
     tip = f"{box.id}: {box.subtitle}"
+    if box.closed:
+        return Group("subgraph", tip, {"data-subgraph": box.id}, items)
     return Group(f"block {box.kind}".strip(), tip, {"data-block": box.id}, items)
