@@ -10,8 +10,11 @@ the simulator is built once per noise seed and reset between episodes (no rebuil
 
 - **observation**: the robot's 20 sensor channels in their physical units (with the closed
   loop's sensor noise), one flat float64 vector of 23 numbers in ``CHANNELS`` order (GR has 3,
-  IM 2; ``observation_names`` labels each number). Bounds are the robot block's declared port
-  ranges; a channel without one, or with sensor noise (Gaussian, unbounded), is unbounded.
+  IM 2; ``observation_names`` labels each number). A noise-free channel is bounded by its
+  physical range (``Channel.range`` in robots/channels.py: FC >= 0 N, IR in [0, 0.8] m, UD and
+  AW in [0, 1], ...; ``inf`` where physics sets no bound, as for GR); a channel with sensor
+  noise (Gaussian) is unbounded, and never clipped: the observation is the recorded reading.
+  ``sets=[("robot.noise", {})]`` switches the noise off.
 - **action** (``action=``): ``"period"`` (default), a ``Discrete`` over Table 1's periods
   (:data:`PERIODS`, from blocks/selector.py; ``action_of(period)`` is the index of one), the whole
   controller below the gait selector running: the commanded period replaces the selector's, a
@@ -44,7 +47,6 @@ from gymnasium import spaces
 
 from cpgflow.blocks.selector import DEFAULT_PERIOD, TABLE_1
 from cpgflow.robots.actuators import AMOSWD06Joints
-from cpgflow.robots.block import AMOSWD06
 from cpgflow.robots.channels import CHANNELS, as_vector
 from cpgflow.robots.model import JOINT_NAMES, N_JOINTS, HexapodParams, Physics, window_arrays
 from cpgflow.runtime import Graph, RunError, Simulator
@@ -144,13 +146,12 @@ def _choice(what: str, value: Any, choices: Sequence[str | None]) -> None:
 
 
 def _observation_space(noise: dict[str, float]) -> tuple[spaces.Box, tuple[str, ...]]:
-    """The 20 channels as one flat Box, bounded where the robot block declares a range and the
-    channel is noise-free; the label of each number."""
-    ports = {p.name: p for p in AMOSWD06.outputs}
+    """The 20 channels as one flat Box, each noise-free one bounded by its physical range
+    (robots/channels.py), each noisy one unbounded; the label of each number."""
     low, high, names = [], [], []
     for c in CHANNELS:
-        port, n = ports[c.name], math.prod(c.shape)
-        lo, hi = port.range if port.range is not None and not noise.get(c.name) else (-np.inf, np.inf)
+        n = math.prod(c.shape)
+        lo, hi = c.range if not noise.get(c.name) else (-np.inf, np.inf)
         low += [lo] * n
         high += [hi] * n
         names += [c.name] if not c.shape else [f"{c.name}[{k}]" for k in range(n)]

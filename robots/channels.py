@@ -25,31 +25,41 @@ from .model import LEGS
 
 @dataclass(frozen=True)
 class Channel:
+    """A sensor channel; ``range``: the bounds of every noise-free reading (robots/sensors.py
+    computes none outside them; ``inf`` where physics sets no bound, an impact's force or a
+    spin). Sensor noise (Gaussian) is not bounded."""
+
     name: str
     unit: str
     shape: tuple[int, ...] = ()
     doc: str = ""
+    range: tuple[float, float] = (-math.inf, math.inf)
 
+
+#: m; an IR sensor's reach, its reading when nothing is seen
+IR_MAX_RANGE = 0.8
+_IR = (0.0, IR_MAX_RANGE)  # a hit's fraction of the ray times its reach
 
 CHANNELS: tuple[Channel, ...] = (
     *(
-        Channel(f"FC{k + 1}", "N", doc=f"foot contact {leg}: normal force on the foot")
+        Channel(f"FC{k + 1}", "N", doc=f"foot contact {leg}: normal force on the foot", range=(0.0, math.inf))
         for k, leg in enumerate(LEGS)
     ),
-    Channel("LDR1", "lx", doc="light, front left"),
-    Channel("LDR2", "lx", doc="light, front right"),
-    Channel("IR1", "m", doc="range, front left"),
-    Channel("IR2", "m", doc="range, front right"),
-    Channel("IR3", "m", doc="range, at the left front leg, pointing forward-left"),
-    Channel("IR4", "m", doc="range, at the right front leg, pointing forward-right"),
-    Channel("IR5", "m", doc="range, left middle leg: switched off (reads max range)"),
-    Channel("IR6", "m", doc="range, right middle leg: switched off (reads max range)"),
-    Channel("IR7", "m", doc="range, rear"),
+    Channel("LDR1", "lx", doc="light, front left", range=(0.0, math.inf)),
+    Channel("LDR2", "lx", doc="light, front right", range=(0.0, math.inf)),
+    Channel("IR1", "m", doc="range, front left", range=_IR),
+    Channel("IR2", "m", doc="range, front right", range=_IR),
+    Channel("IR3", "m", doc="range, at the left front leg, pointing forward-left", range=_IR),
+    Channel("IR4", "m", doc="range, at the right front leg, pointing forward-right", range=_IR),
+    Channel("IR5", "m", doc="range, left middle leg: switched off (reads max range)", range=_IR),
+    Channel("IR6", "m", doc="range, right middle leg: switched off (reads max range)", range=_IR),
+    Channel("IR7", "m", doc="range, rear", range=_IR),
     Channel("GR", "rad/s", (3,), "gyro: roll, pitch, yaw rate of the base (rear segment)"),
-    Channel("IM", "rad", (2,), "inclinometer: pitch (nose up +), roll (left side up +)"),
-    Channel("I", "A", doc="total motor current of the 19 servos"),
-    Channel("UD", "1", doc="upside-down detector: 1 when the body is turned over"),
-    Channel("AW", "1", doc="auditory-wind detector: predator stimulus strength"),
+    # pitch is an angle from the horizontal (within ±π/2), roll one around the body axis
+    Channel("IM", "rad", (2,), "inclinometer: pitch (nose up +), roll (left side up +)", (-math.pi, math.pi)),
+    Channel("I", "A", doc="total motor current of the 19 servos", range=(0.0, math.inf)),
+    Channel("UD", "1", doc="upside-down detector: 1 when the body is turned over", range=(0.0, 1.0)),
+    Channel("AW", "1", doc="auditory-wind detector: predator stimulus strength", range=(0.0, 1.0)),
 )
 CHANNEL_NAMES = tuple(c.name for c in CHANNELS)
 IR_NAMES = ("IR1", "IR2", "IR3", "IR4", "IR5", "IR6", "IR7")
@@ -105,7 +115,7 @@ LDR_MOUNTS = {
 class SensorParams(_Model):
     ir_mounts: dict[str, Mount] = IR_MOUNTS
     ir_enabled: tuple[str, ...] = ("IR1", "IR2", "IR3", "IR4", "IR7")
-    ir_max_range: float = Field(0.8, gt=0, description="m; the reading when nothing is seen")
+    ir_max_range: float = Field(IR_MAX_RANGE, gt=0, description="m; the reading when nothing is seen")
     ldr_mounts: dict[str, Mount] = LDR_MOUNTS
     ldr_exponent: float = Field(2.0, ge=0, description="directional response cos(angle)^n")
     ldr_near: float = Field(0.05, gt=0, description="m; softens 1/d^2 at the lamp")
