@@ -219,17 +219,20 @@ def read(folder: str) -> dict[str, Any]:
             folder,
             f"made by {prov.get('job')} ({command}), which --from does not repeat; run that command again",
         )
-    made, this = prov["versions"], versions()
-    if made["cpgflow"] != this["cpgflow"]:
+    made, this = prov.get("versions") or {}, versions()
+    if made.get("cpgflow") != this["cpgflow"]:
         raise option_error(
             "--from",
             folder,
-            f"made by cpgflow {made['cpgflow']}, this is cpgflow {this['cpgflow']}: another version runs "
-            f"another model (blocks, graphs, defaults), so no repeat is exact; install cpgflow "
-            f"{made['cpgflow']} to repeat it, or run its command line as a new run: {command}",
+            f"made by cpgflow {made.get('cpgflow')}, this is cpgflow {this['cpgflow']}: another version "
+            f"runs another model (blocks, graphs, defaults), so no repeat is exact; install cpgflow "
+            f"{made.get('cpgflow')} to repeat it, or run its command line as a new run: {command}",
         )
+    lacking = [key for key in ("sets", "seed", "ticks", "nonfinite") if key not in prov]
+    if lacking:
+        raise option_error("--from", folder, f"its provenance lacks {', '.join(lacking)}")
     graph = prov.get("graph") or {}
-    if not graph.get("copied"):
+    if not graph.get("copied") or not graph.get("file"):
         raise option_error(
             "--from", folder, f"its graph was not copied into it ({graph.get('why', 'no graph/')})"
         )
@@ -260,13 +263,13 @@ def repeat_run(args: argparse.Namespace) -> int:
                 f"{option}: --from {args.from_run} repeats the run with the {option} it recorded; "
                 "give only --out, --quiet, --gui (and the video options) with --from"
             )
-    summary = read(args.from_run)
-    prov, folder = summary["provenance"], Path(args.from_run)
-    out = Path(args.out) if args.out else folder.with_name(folder.name + "-repeat")
+    folder = Path(args.from_run)
+    out = Path(args.out) if args.out else folder.resolve().with_name(folder.resolve().name + "-repeat")
     if out.resolve() == folder.resolve():
         raise option_error(
             "--out", args.out, "is the folder --from repeats: a repeat never overwrites its run"
         )
+    prov = read(args.from_run)["provenance"]
     copies = folder / prov["graph"]["folder"]
     again = argparse.Namespace(**vars(args))
     again.out, again.seed, again.nonfinite = str(out), prov["seed"], prov["nonfinite"]

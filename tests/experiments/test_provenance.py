@@ -4,6 +4,7 @@ repeats the run from it alone, bit for bit."""
 
 from __future__ import annotations
 
+import hashlib
 import json
 import platform
 import shutil
@@ -121,6 +122,10 @@ def fake_run(folder: Path, **provenance) -> Path:
     prov = {
         "format": 1,
         "job": "main",
+        "sets": [],
+        "seed": 0,
+        "ticks": 5,
+        "nonfinite": "raise",
         "versions": versions,
         "graph": {"copied": True, "folder": "graph", "files": {}},
     }
@@ -155,12 +160,20 @@ def test_from_refuses_what_it_cannot_repeat_exactly(tmp_path, capsys):
     parcours = fake_run(tmp_path / "parcours", job="cpgflow experiment parcours")
     assert "which --from does not repeat" in refused(["run", "--from", str(parcours)], capsys)
     lost = fake_run(
-        tmp_path / "lost", graph={"copied": True, "folder": "graph", "files": {"a.yaml": {"sha256": "0"}}}
+        tmp_path / "lost",
+        graph={"copied": True, "folder": "graph", "file": "a.yaml", "files": {"a.yaml": {"sha256": "0"}}},
     )
-    assert "lacks" in refused(["run", "--from", str(lost)], capsys)
+    assert "its copy of the graph lacks" in refused(["run", "--from", str(lost)], capsys)
+    bare = fake_run(tmp_path / "bare")
+    s = json.loads((bare / "summary.json").read_text())
+    del s["provenance"]["ticks"], s["provenance"]["seed"]
+    (bare / "summary.json").write_text(json.dumps(s))
+    assert "its provenance lacks seed, ticks" in refused(["run", "--from", str(bare)], capsys)
+    later = fake_run(tmp_path / "later", format=2)
+    assert "its provenance is of format 2, not 1" in refused(["run", "--from", str(later)], capsys)
 
 
-def test_from_takes_the_run_from_the_folder_and_never_overwrites_it(tmp_path, capsys):
+def test_from_takes_the_run_from_the_folder_and_never_overwrites_it(tmp_path, capsys, monkeypatch):
     run = fake_run(tmp_path / "run")
     for option in (["--seed", "3"], ["--set", "robot.seed=1"], ["--world", "flat"], ["--seconds", "1"]):
         err = refused(["run", "--from", str(run), *option], capsys)
@@ -168,6 +181,15 @@ def test_from_takes_the_run_from_the_folder_and_never_overwrites_it(tmp_path, ca
     err = refused(["run", "--from", str(run), "--out", str(run)], capsys)
     assert "is the folder --from repeats: a repeat never overwrites its run" in err
     assert "applies to the main job" in refused(["run", "cpg.yaml", "--from", str(run)], capsys)
+    assert "its graph was not copied into it" in refused(["run", "--from", str(run)], capsys)
+    # a folder named "." (the default --out is its sibling): read, then its graph is loaded
+    (run / "graph").mkdir()
+    (run / "graph" / "top.yaml").write_text("blocks:\n  c: {type: Constant}\n")
+    files = {"top.yaml": {"sha256": hashlib.sha256(b"blocks:\n  c: {type: Constant}\n").hexdigest()}}
+    fake_run(run, graph={"copied": True, "folder": "graph", "file": "top.yaml", "files": files})
+    monkeypatch.chdir(run)
+    err = refused(["run", "--from", "."], capsys)
+    assert "top.yaml" in err and "internal error" not in err
 
 
 @pytest.mark.slow
