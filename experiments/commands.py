@@ -79,13 +79,18 @@ def _args_main(g) -> None:
         help="repeat the run of this run folder exactly (its graph, --set, seed, world, ticks) "
         "into --out (default RUN_DIR-repeat)",
     )
+    from .video import add_video_options
+
+    add_video_options(g)
 
 
 def _main(args: argparse.Namespace) -> int:
     from cpgflow.runtime import parse_set
 
     from .closed_loop.main_job import main_job
+    from .video import video_request
 
+    video_request(args)  # a bad --video-* is the command line's error, before the run
     if getattr(args, "from_run", None):
         from .provenance import repeat_run
 
@@ -95,4 +100,23 @@ def _main(args: argparse.Namespace) -> int:
 
 MAIN = Command(
     "main job", "the closed-loop AMOS-WD06 walking the parcours headless into runs/main/", _args_main, _main
+)
+
+
+# ----- render -------------------------------------------------------------------------------------
+def _args_render(sp: argparse.ArgumentParser) -> None:
+    from .video import add_render_arguments
+
+    add_render_arguments(sp)
+
+
+def _render(args: argparse.Namespace) -> int:
+    from .closed_loop.main_job import RECORDING
+    from .video import render_command
+
+    return render_command(args, RECORDING)
+
+
+RENDER = Command(
+    "render", "the video of a finished run of the main job (RUN_DIR/video.mp4)", _args_render, _render
 )

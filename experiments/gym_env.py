@@ -30,15 +30,15 @@ the simulator is built once per noise seed and reset between episodes (no rebuil
   give bit-identical observations; a constant period p gives exactly the recording of
   ``cpgflow run --world W --seed s --set controller.gait.selector.force=p`` (its robot outputs,
   row 0 the reset's observation).
-- ``render_mode="rgb_array"``: a frame of a camera following the robot, from pybullet's
-  TinyRenderer (headless; ``render_size`` is width, height).
+- ``render_mode="rgb_array"``: a frame of a camera following the robot, headless, from the
+  renderer of the videos (robots/render.py: a world of its own that shows the robot's pose,
+  EGL where its plugin loads, else the TinyRenderer; ``render_size`` is width, height).
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
 from typing import Any
 
 import gymnasium
@@ -47,6 +47,7 @@ from gymnasium import spaces
 
 from cpgflow.blocks.selector import DEFAULT_PERIOD, TABLE_1
 from cpgflow.robots.actuators import AMOSWD06Joints
+from cpgflow.robots.camera import Camera
 from cpgflow.robots.channels import CHANNELS, as_vector
 from cpgflow.robots.model import JOINT_NAMES, N_JOINTS, HexapodParams, Physics, window_arrays
 from cpgflow.runtime import Graph, RunError, Simulator
@@ -66,6 +67,8 @@ PERIOD_INPUT, TARGETS_INPUT = "period", "targets"
 _ROBOT_IN = f"{P.ROBOT_BLOCK}.targets"
 _UD, _IM = (path.rpartition(".")[2] for path in (P.UPSIDE_DOWN, P.INCLINE))
 
+#: the default camera: close behind the robot's right (a Camera is frozen, so one serves all)
+CAMERA = Camera()
 #: ``reward(pose_before, pose_after)``: each pose is the base's x, y, z (m) and yaw (rad)
 Reward = Callable[[np.ndarray, np.ndarray], float]
 
@@ -73,18 +76,6 @@ Reward = Callable[[np.ndarray, np.ndarray], float]
 def forward_progress(before: np.ndarray, after: np.ndarray) -> float:
     """The default reward: metres the base moved along the world's x."""
     return float(after[0] - before[0])
-
-
-@dataclass(frozen=True)
-class Camera:
-    """The following camera: it looks at the base from ``distance`` m, turned ``yaw_deg`` about
-    the world's vertical (0: from the robot's right side, walking to the right; − from behind)
-    and ``pitch_deg`` (down −). Steep enough to look over the parcours' barriers."""
-
-    distance: float = 1.0
-    yaw_deg: float = -30.0
-    pitch_deg: float = -40.0
-    fov_deg: float = 60.0
 
 
 def env_graph(
@@ -186,7 +177,7 @@ class AMOSWD06Env(gymnasium.Env):
         sets: Sequence[tuple[str, Any]] = (),
         render_mode: str | None = None,
         render_size: tuple[int, int] = (320, 240),
-        camera: Camera = Camera(),
+        camera: Camera = CAMERA,
     ):
         _choice("action", action, ACTIONS)
         _choice("joint_range", joint_range, JOINT_RANGES)
@@ -213,6 +204,7 @@ class AMOSWD06Env(gymnasium.Env):
         self._seed: int | None = None
         self._steps = 0
         self._pose: np.ndarray | None = None
+        self._renderer: Any = None  # robots/render.py's Renderer, made by the first render()
 
     # ----- gymnasium ----------------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
@@ -256,31 +248,17 @@ class AMOSWD06Env(gymnasium.Env):
     def render(self):
         if self.render_mode != "rgb_array" or self._sim is None:
             return None
-        import pybullet
+        from cpgflow.robots.render import Renderer, pose_of
 
-        robot, cam = self._robot(), self.camera
-        width, height = self.render_size
-        view = pybullet.computeViewMatrixFromYawPitchRoll(
-            cameraTargetPosition=robot.pose()[:3].tolist(),
-            distance=cam.distance,
-            yaw=cam.yaw_deg,
-            pitch=cam.pitch_deg,
-            roll=0.0,
-            upAxisIndex=2,
-        )
-        projection = pybullet.computeProjectionMatrixFOV(cam.fov_deg, width / height, 0.02, 30.0)
-        _, _, rgba, _, _ = pybullet.getCameraImage(
-            width,
-            height,
-            view,
-            projection,
-            renderer=pybullet.ER_TINY_RENDERER,
-            physicsClientId=robot.cid,
-        )
-        return np.asarray(rgba, dtype=np.uint8).reshape(height, width, 4)[:, :, :3].copy()
+        robot = self._robot()
+        if self._renderer is None or self._renderer.world != robot.world:
+            self._close_renderer()
+            self._renderer = Renderer(robot.world, self.render_size, self.camera, robot.params)
+        return self._renderer.frame(pose_of(robot))
 
     def close(self):
         self._close_sim()
+        self._close_renderer()
         super().close()
 
     # ----- helpers ------------------------------------------------------------------------------
@@ -313,6 +291,11 @@ class AMOSWD06Env(gymnasium.Env):
     def _info(self) -> dict[str, Any]:
         assert self._sim is not None and self._pose is not None
         return {"t": self._sim.t * self.tick_dt, "pose": self._pose.copy(), "seed": self._seed}
+
+    def _close_renderer(self) -> None:
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
 
     def _close_sim(self) -> None:
         if self._sim is not None:

@@ -1,6 +1,7 @@
 """The main job, ``cpgflow run`` without a graph: the closed loop headless in a world (default the
 Fig. 3B parcours, 600 s simulated, about 40 s of wall time), into a run folder: ``recording.npz``,
-``summary.json``, ``trajectory.png``, ``period.png``, ``footfall.png``.
+``summary.json``, ``trajectory.png``, ``period.png``, ``footfall.png``, ``poses.npz`` (the robot's
+pose every tick, what ``cpgflow render`` and ``--video`` draw: experiments/video.py).
 
 The run folder says what happened to the run, whatever happened:
 
@@ -37,6 +38,7 @@ from cpgflow.runtime.interrupt import StopOnSignal
 from cpgflow.runtime.recording import RecordingWriter
 
 from ..provenance import GRAPH_DIR, record
+from ..video import GIF, POSES, VIDEO, video_of_run, video_request
 from . import paths as P
 from .graph import GRAPH, closed_loop_graph, param_value, world_of
 from .metrics import summary
@@ -78,6 +80,9 @@ def main_job(
     folder = RunFolder(out, world.name, args)
 
     with g.build(seed=args.seed) as sim:
+        from cpgflow.robots.render import PoseLog
+
+        folder.poses = PoseLog(sim.resource(P.ROBOT_BLOCK)[0])  # what `cpgflow render` draws
         n = ticks if ticks is not None else round((MAIN_SECONDS if seconds is None else seconds) / sim.dt)
         world_param = param_value(g, P.WORLD)
         folder.start(
@@ -116,6 +121,9 @@ def main_job(
             f"({summ['real_time_factor']:.1f}x real time); walked {summ['distance_m']:.2f} m, "
             f"{summ['falls']} falls -> {out}"
         )
+    video = video_request(args)
+    if video is not None:  # drawn from poses.npz, after the run
+        video_of_run(out, video, folder.recording, progress=not args.quiet, quiet=args.quiet)
     return 0
 
 
@@ -124,6 +132,7 @@ class RunFolder:
 
     def __init__(self, out: Path, world: str, args: argparse.Namespace):
         self.out, self.recording = out, out / RECORDING
+        self.poses = None  # a PoseLog: the robot's pose every tick, saved as poses.npz
         self.head: dict[str, Any] = {
             "world": world,
             "seed": args.seed,
@@ -133,7 +142,7 @@ class RunFolder:
     def start(self, ticks: int, dt: float, provenance: Callable[[], dict[str, Any]] | None = None) -> None:
         """Remove the previous run's files and say ``running`` (with the run's ``provenance()``,
         which copies the graph into the folder: after the previous run's files are gone)."""
-        for name in (RECORDING, SUMMARY, *FIGURES):
+        for name in (RECORDING, SUMMARY, *FIGURES, POSES, VIDEO, GIF):
             (self.out / name).unlink(missing_ok=True)
         shutil.rmtree(self.out / f"{RECORDING}.partial", ignore_errors=True)
         if provenance is not None:
@@ -151,6 +160,8 @@ class RunFolder:
         except Exception:  # nothing reached the disk (a disk full at once, an error at tick 0)
             rec = None
         try:
+            if self.poses is not None:
+                self.poses.poses().save(self.out / POSES)
             summ = write_summary(self.out, rec, world, self.head, status, wall)
         except OSError as err:  # the disk is full: the error that stopped the run says so
             summ, kept = {"status": status}, f"could not finish the run folder {self.out}: {err}"
