@@ -160,6 +160,12 @@ VALIDATE = Command(
 def _args_draw(p: argparse.ArgumentParser) -> None:
     p.add_argument("graph")
     p.add_argument("-o", "--output", required=True, help="output file; the suffix picks the format")
+    p.add_argument(
+        "--depth",
+        type=positive_int,
+        metavar="N",
+        help="draw N levels (1: the graph's own blocks, each subgraph as one box); default: all",
+    )
     add_set(p)
     add_allow_import(p)
     add_quiet(p)
@@ -167,7 +173,7 @@ def _args_draw(p: argparse.ArgumentParser) -> None:
 
 def _draw(args: argparse.Namespace) -> int:
     allow_imports(args)
-    from .draw import SUFFIXES
+    from .draw import SUFFIXES, draw
 
     if Path(args.output).suffix.lower() not in SUFFIXES:
         raise option_error(
@@ -175,12 +181,14 @@ def _draw(args: argparse.Namespace) -> int:
         )
     graph = load_graph(args.graph, args.set)
     writable_file("--output", args.output)
-    out = graph.draw(args.output)
+    out = draw(graph, args.output, depth=args.depth)
     print(f"wrote {out}")
     return 0
 
 
-DRAW = Command("draw", "write the wiring diagram (.svg .png .dot .mmd)", _args_draw, _draw)
+DRAW = Command(
+    "draw", "write the wiring diagram (.svg .png .dot .mmd, .html an interactive viewer)", _args_draw, _draw
+)
 
 
 # ----- run ----------------------------------------------------------------------------------------

@@ -165,7 +165,7 @@ def _source(flat: FlatGraph, src: Source | None) -> tuple[str, int, bool] | None
 
 def _closed(flat: FlatGraph, d: Diagram, prefix: str) -> Closed:
     """Subgraph ``prefix`` as one box: its file's inputs and outputs as ports, and a port named
-    by its dotted path for a wire that reaches inside without one (a probe-style reference)."""
+    by its dotted path for a wire that reaches inside without one (``u: sub.block.y``)."""
     scope = flat.top
     for part in prefix.split("."):
         scope = scope.subscopes[part]
@@ -183,16 +183,14 @@ def _closed(flat: FlatGraph, d: Diagram, prefix: str) -> Closed:
         outs.append(Port(name, name))
         if found and inside(d.boxes[found[0]].cluster, prefix):
             exits.setdefault(found[:2], len(outs) - 1)
-    fed = {f[:2] for f in feeds if f}
+    # a wire into a subgraph always comes through one of its inputs (a file names only its own
+    # blocks and inputs); one out of it may reach inside by a dotted path ('sub.block.port')
     for w in d.wires:
-        src_in, dst_in = inside(d.boxes[w.src].cluster, prefix), inside(d.boxes[w.dst].cluster, prefix)
-        if src_in and not dst_in and (w.src, w.src_port) not in exits:
-            exits[(w.src, w.src_port)] = len(outs)
-            outs.append(Port(*[d.boxes[w.src].ref("out", w.src_port)[len(prefix) + 1 :]] * 2))
-        elif dst_in and not src_in and (w.src, w.src_port) not in fed:
-            fed.add((w.src, w.src_port))
-            ins.append(Port(*[d.boxes[w.dst].ref("in", w.dst_port)[len(prefix) + 1 :]] * 2))
-            feeds.append((w.src, w.src_port, w.delay))
+        if inside(d.boxes[w.src].cluster, prefix) and not inside(d.boxes[w.dst].cluster, prefix):
+            if (w.src, w.src_port) not in exits:
+                exits[(w.src, w.src_port)] = len(outs)
+                name = d.boxes[w.src].ref("out", w.src_port)[len(prefix) + 1 :]
+                outs.append(Port(name, name))
     blocks = sum(1 for b in d.boxes.values() if not b.terminal and inside(b.cluster, prefix))
     subtitle = f"{scope.graph.label} · {blocks} block{'s' if blocks != 1 else ''}"
     box = Box(prefix, prefix.rpartition(".")[2], subtitle, "subgraph", parent(prefix), ins, outs)

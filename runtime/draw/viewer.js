@@ -311,7 +311,7 @@
     }
   }
 
-  const typeText = (p) => p.dtype + (p.shape && p.shape.length ? "[" + p.shape.join(",") + "]" : "");
+  const typeText = (p) => (p.dtype ? p.dtype + (p.shape.length ? "[" + p.shape.join(",") + "]" : "") : "");
 
   function select(id) {
     selected = id;
@@ -339,11 +339,11 @@
     const ports = info.ports || { in: [], out: [] };
     if (ports.in.length) {
       node("h3", details, "Inputs");
-      table(details, ["port", "type", "unit", "from"], ports.in.map((p) => [p.name, p.dtype ? typeText(p) : "", p.unit || "", p.from || ""]));
+      table(details, ["port", "type", "unit", "from", "about"], ports.in.map((p) => [p.name, typeText(p), p.unit || "", p.from || "", p.doc || ""]));
     }
     if (ports.out.length) {
       node("h3", details, "Outputs");
-      table(details, ["port", "type", "unit", "shows"], ports.out.map((p) => [p.name, p.dtype ? typeText(p) : "", p.unit || "", p.state ? "state " + p.state : ""]));
+      table(details, ["port", "type", "unit", "shows", "about"], ports.out.map((p) => [p.name, typeText(p), p.unit || "", p.state ? "state " + p.state : "", p.doc || ""]));
     }
     if (info.params && info.params.length) {
       node("h3", details, "Parameters");

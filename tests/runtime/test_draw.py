@@ -1,6 +1,8 @@
 """Wiring diagrams: every format is written and readable, delays and subgraphs show, layouts hold."""
 
 import ast
+import json
+import re
 import shutil
 import xml.etree.ElementTree as ET
 from pathlib import Path
@@ -11,7 +13,9 @@ import pytest
 
 import cpgflow.runtime.draw
 from cpgflow.runtime import Graph, GraphError
-from cpgflow.runtime.draw import DELAY_MARK, draw, to_svg
+from cpgflow.runtime.cli import main
+from cpgflow.runtime.draw import DELAY_MARK, draw, to_dot, to_html, to_mermaid, to_svg
+from cpgflow.runtime.draw.style import MEANING
 
 SVG = "{http://www.w3.org/2000/svg}"
 
@@ -194,7 +198,7 @@ def test_graphviz_engine_without_dot_says_how_to_draw_anyway(loop, tmp_path, mon
 def test_same_graph_gives_the_same_bytes(tmp_path):
     (tmp_path / "post.yaml").write_text(POST)
     (tmp_path / "inner.yaml").write_text(INNER)
-    for suffix in (".svg", ".png", ".dot", ".mmd"):
+    for suffix in (".svg", ".png", ".dot", ".mmd", ".html"):
         first, second = (
             draw(
                 Graph.from_yaml(LOOP, "loop.yaml", base=tmp_path), tmp_path / f"{n}{suffix}", engine="builtin"
@@ -288,3 +292,219 @@ def test_the_drawing_imports_neither_graph_nor_scheduler_and_no_module_circles()
             elif node.level == 1:
                 siblings.add_edges_from((module, u) for u in used)
     assert nx.is_directed_acyclic_graph(siblings), list(nx.simple_cycles(siblings))
+
+
+# ----- --depth: a subgraph drawn as one box ------------------------------------------------------
+def groups(svg: str, attr: str) -> dict[str, ET.Element]:
+    return {g.get(attr): g for g in ET.fromstring(svg).iter(f"{SVG}g") if g.get(attr) is not None}
+
+
+def texts(g: ET.Element) -> list[str]:
+    return [t.text for t in g.iter(f"{SVG}text")]
+
+
+def test_depth_1_draws_each_subgraph_as_one_box_with_its_ports(loop):
+    svg = to_svg(loop, engine="builtin", depth=1)
+    assert set(groups(svg, "data-block")) == {"drive", "sum", "gain", "delay", "slow"}
+    assert set(groups(svg, "data-subgraph")) == {"post"} and not groups(svg, "data-cluster")
+    # its ports are the subgraph file's inputs and outputs; an input left to its default is a constant
+    assert texts(groups(svg, "data-subgraph")["post"]) == ["post", "post · 3 blocks", "x", "bias=0.25", "y"]
+    assert svg_wire(svg, "gain.y", "post.x").find(f"{SVG}path").get("stroke-dasharray") is None
+    assert svg_wire(svg, "post.y", "outputs.out") is not None
+    assert svg_wire(svg, "delay.y", "sum.in1").find(f"{SVG}path").get("stroke-dasharray")
+    blocks = svg_boxes(svg, "data-block") | svg_boxes(svg, "data-subgraph")
+    for a in blocks:
+        assert not any(overlap(blocks[a], blocks[b]) for b in blocks if b != a), a
+
+
+def test_depth_2_opens_the_top_subgraphs_and_closes_the_ones_inside(loop):
+    svg = to_svg(loop, engine="builtin", depth=2)
+    assert set(groups(svg, "data-cluster")) == {"post"}
+    assert set(groups(svg, "data-subgraph")) == {"post.inner"}
+    assert {"post.add", "post.neuron"} <= set(groups(svg, "data-block"))
+    assert "post.inner.g" not in groups(svg, "data-block")
+    assert svg_wire(svg, "post.neuron.y", "post.inner.x").find(f"{SVG}path").get("stroke-dasharray")
+    assert svg_wire(svg, "post.inner.y", "outputs.out") is not None
+    # deep enough: the same drawing as no depth at all
+    assert to_svg(loop, engine="builtin", depth=3) == to_svg(loop, engine="builtin")
+
+
+def test_depth_closes_subgraphs_in_dot_and_mermaid(loop):
+    dot = to_dot(loop, depth=1)
+    assert '"post" [label=<' in dot and '"post.add"' not in dot and "subgraph cluster_" not in dot
+    assert '"gain":o0:e -> "post":i0:w;' in dot
+    assert '"post":o0:e -> "output:out":i0:w;' in dot
+    mmd = to_mermaid(loop, depth=1)
+    assert "post · 3 blocks" in mmd and "add" not in mmd and "classDef subgraph" in mmd
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_every_engine_draws_the_closed_subgraph(loop, engine):
+    svg = to_svg(loop, engine=engine, depth=1)
+    assert "post · 3 blocks" in svg and "inner (inner)" not in svg
+
+
+def test_a_wire_reaching_inside_a_closed_subgraph_leaves_by_a_port_named_by_its_path(tmp_path):
+    (tmp_path / "post.yaml").write_text(POST)
+    (tmp_path / "inner.yaml").write_text(INNER)
+    tapped = LOOP + "  tap: {type: Gain, inputs: {u: post.neuron.y}}\n"
+    g = Graph.from_yaml(tapped, "loop.yaml", base=tmp_path)
+    svg = to_svg(g, engine="builtin", depth=1)
+    assert texts(groups(svg, "data-subgraph")["post"])[-2:] == ["y", "neuron.y"]
+    assert svg_wire(svg, "post.neuron.y", "tap.u").find(f"{SVG}path").get("stroke-dasharray")
+
+
+def test_the_cli_draws_to_a_depth_and_refuses_depth_0(loop, tmp_path, capsys, monkeypatch):
+    monkeypatch.setenv("CPGFLOW_DRAW_ENGINE", "builtin")
+    (tmp_path / "loop.yaml").write_text(LOOP)
+    out = tmp_path / "closed.svg"
+    assert main(["draw", str(tmp_path / "loop.yaml"), "-o", str(out), "--depth", "1"]) == 0
+    assert set(groups(out.read_text(encoding="utf-8"), "data-subgraph")) == {"post"}
+    assert main(["draw", str(tmp_path / "loop.yaml"), "-o", str(tmp_path / "v.html")]) == 0
+    assert (tmp_path / "v.html").read_text(encoding="utf-8") == to_html(Graph.load(tmp_path / "loop.yaml"))
+    capsys.readouterr()
+    assert main(["draw", str(tmp_path / "loop.yaml"), "-o", str(out), "--depth", "0"]) == 2
+    assert "--depth 0: expected an integer >= 1" in capsys.readouterr().err
+    assert main(["draw", "--help"]) == 0
+    assert "--depth N             draw N levels (1: the graph's own blocks" in capsys.readouterr().out
+    assert main(["--help"]) == 0
+    assert (
+        " ".join(capsys.readouterr().out.split()).count("(.svg .png .dot .mmd, .html an interactive viewer)")
+        == 1
+    )
+
+
+# ----- legends -------------------------------------------------------------------------------------
+def test_every_format_has_a_legend_of_the_marks_it_uses(loop, tmp_path):
+    used = ["neuron", "delay", "", "cluster", "terminal", "const", "wire", "delay wire"]
+    svg = to_svg(loop, engine="builtin")
+    key = groups(svg, "data-legend")[""]
+    assert texts(key) == [
+        "Legend",
+        *[t for k in used for t in (["x=1"] if k == "const" else []) + [MEANING[k]]],
+    ]
+    # the legend sits below the diagram, inside the picture
+    top = min(float(t.get("y")) for t in key.iter(f"{SVG}text"))
+    assert (
+        max(b[3] for b in svg_boxes(svg, "data-block").values())
+        < top
+        < float(ET.fromstring(svg).get("height"))
+    )
+    dot, mmd = to_dot(loop), to_mermaid(loop)
+    for text in (dot, mmd):
+        assert all(MEANING[k].split(" (")[0] in text for k in used), text
+    assert 'subgraph legend["Legend"]' in mmd and '-.->|"z⁻¹ value of the previous tick' in mmd
+    assert "Legend" in dot
+    closed = to_svg(loop, engine="builtin", depth=1)
+    assert MEANING["subgraph"] in texts(groups(closed, "data-legend")[""])
+    assert MEANING["cluster"] not in texts(groups(closed, "data-legend")[""])
+
+
+def test_a_legend_lists_only_the_marks_in_the_picture(tmp_path):
+    plain = Graph.from_yaml(
+        "name: plain\ninputs: {x: {}}\noutputs: {y: g.y}\nblocks:\n  g: {type: Gain, inputs: {u: inputs.x}}\n"
+    )
+    key = texts(groups(to_svg(plain, engine="builtin"), "data-legend")[""])
+    assert key == ["Legend", MEANING[""], MEANING["terminal"], MEANING["wire"]]
+    mmd = to_mermaid(plain)
+    assert "-.->" not in mmd and MEANING["delay wire"] not in mmd and "graph input, output" in mmd
+    png = draw(plain, tmp_path / "plain.png", engine="builtin")
+    assert matplotlib.image.imread(png).shape[0] > 100  # the legend's rows below two boxes
+
+
+# ----- the viewer's page ---------------------------------------------------------------------------
+VIEWED = """
+name: viewed
+inputs: {x: {}}
+outputs: {y: post.y}
+blocks:
+  # [P] the gain of the paper's Fig. 1
+  # (a second line)
+  gain:
+    type: Gain
+    params:
+      k: 0.9    # [D] a value of ours
+    inputs: {u: inputs.x}
+  post: {graph: post.yaml, inputs: {x: gain.y}, params: {neuron.w: 2.0}}  # [G] the post-processing
+"""
+
+
+def viewer_data(page: str) -> dict:
+    found = re.search(r'<script type="application/json" id="cpgflow-data">(.*?)</script>', page, re.S)
+    return json.loads(found.group(1))
+
+
+def test_the_viewer_page_needs_no_network(loop):
+    page = to_html(loop)
+    links = re.findall(r"""\b(?:src|href)\s*=\s*["']([^"']*)""", page)
+    assert links == ["data:,"]  # the icon: none, so the browser asks for no favicon
+    assert not re.findall(r"@import|url\(|fetch\(|XMLHttpRequest", page)
+    assert set(re.findall(r"https?://[^\s\"'<>)]+", page)) == {"http://www.w3.org/2000/svg"}
+    assert page.count("<script") == 2  # the data and the viewer, both inline
+
+
+def test_the_viewer_shows_each_blocks_ports_parameters_and_the_files_comments(tmp_path, monkeypatch):
+    (tmp_path / "post.yaml").write_text(POST)
+    (tmp_path / "inner.yaml").write_text(INNER)
+    (tmp_path / "viewed.yaml").write_text(VIEWED)
+    monkeypatch.chdir(tmp_path)
+    data = viewer_data(to_html(Graph.load("viewed.yaml"), depth=1))
+    assert data["depth"] == 1 and data["title"] == "viewed"
+    boxes = {b["id"]: b for b in data["boxes"]}
+    gain = boxes["gain"]["info"]
+    assert gain["type"] == "Gain (cpgflow.blocks.arithmetic)"
+    assert gain["where"] == "viewed.yaml:8:3"
+    assert gain["comment"] == "[P] the gain of the paper's Fig. 1\n(a second line)"
+    params = {p["name"]: p for p in gain["params"]}
+    assert params["k"] == {
+        "name": "k",
+        "value": "0.9",
+        "where": "viewed.yaml:11:7",
+        "comment": "[D] a value of ours",
+        "doc": "gain",
+    }
+    assert params["shape"]["where"] == "default" and params["shape"]["doc"]  # the field's description
+    assert gain["ports"]["in"] == [
+        {"name": "u", "dtype": "float64", "shape": [], "doc": "input", "from": "inputs.x"}
+    ]
+    assert gain["ports"]["out"][0]["name"] == "y" and gain["doc"]
+    neuron = {p["name"]: p for p in boxes["post.neuron"]["info"]["params"]}
+    # set by the including file's override, not where the block is written
+    assert neuron["w"]["where"] == "viewed.yaml:13:58" and neuron["w"]["value"] == "2.0"
+    assert neuron["w"]["comment"] == "[G] the post-processing"
+    assert neuron["b"]["where"] == "default" and neuron["b"]["comment"] == ""
+    assert boxes["post.neuron"]["info"]["ports"]["out"][0]["state"]
+    post = {c["id"]: c for c in data["clusters"]}["post"]
+    assert post["info"]["comment"] == "[G] the post-processing"
+    assert post["info"]["file"].endswith("post.yaml") and post["info"]["where"] == "viewed.yaml:13:3"
+    assert [p["name"] for p in post["info"]["ports"]["in"]] == ["x", "bias"]
+    assert post["info"]["ports"]["in"][0]["from"] == "gain.y"
+    assert post["box"]["ins"] == [["x", "x", False], ["bias", "bias=0.25", True]]
+    assert post["feeds"][0] == ["gain", 0, False] and post["feeds"][1] is None
+    assert post["exits"] == {"post.inner.g#0": 0}
+
+
+# ----- the shipped diagrams --------------------------------------------------------------------
+ROOT = Path(__file__).parents[2]
+#: every diagram in docs/: its graph, depth and engine, and the command that makes it
+SHIPPED = {
+    "docs/wiring.svg": ("graphs/amos_wd06.yaml", 1, "builtin"),
+    "docs/wiring.html": ("graphs/amos_wd06.yaml", 1, None),
+}
+
+
+def test_every_diagram_in_docs_is_listed():
+    listed = {Path(p).name for p in SHIPPED}
+    drawn = {p.name for s in (".svg", ".html") for p in (ROOT / "docs").glob(f"wiring*{s}")}
+    assert drawn == listed
+
+
+@pytest.mark.parametrize("shipped", sorted(SHIPPED))
+def test_a_shipped_diagram_is_up_to_date_with_its_graph(shipped, tmp_path, monkeypatch):
+    graph, depth, engine = SHIPPED[shipped]
+    monkeypatch.chdir(ROOT)  # the page names graph files as the command line did
+    fresh = draw(Graph.load(graph), tmp_path / Path(shipped).name, engine=engine, depth=depth)
+    env = f"CPGFLOW_DRAW_ENGINE={engine} " if engine else ""
+    assert fresh.read_bytes() == (ROOT / shipped).read_bytes(), (
+        f"{shipped} is out of date with {graph}: run `{env}cpgflow draw {graph} --depth {depth} -o {shipped}`"
+    )
