@@ -191,9 +191,8 @@ def _closed(flat: FlatGraph, d: Diagram, prefix: str) -> Closed:
                 exits[(w.src, w.src_port)] = len(outs)
                 name = d.boxes[w.src].ref("out", w.src_port)[len(prefix) + 1 :]
                 outs.append(Port(name, name))
-    blocks = sum(1 for b in d.boxes.values() if not b.terminal and inside(b.cluster, prefix))
-    subtitle = f"{scope.graph.label} · {blocks} block{'s' if blocks != 1 else ''}"
-    box = Box(prefix, prefix.rpartition(".")[2], subtitle, "subgraph", parent(prefix), ins, outs)
+    # the subtitle is its file's graph name only: a box's width is what a wide diagram can spare least
+    box = Box(prefix, prefix.rpartition(".")[2], scope.graph.label, "subgraph", parent(prefix), ins, outs)
     return Closed(box, feeds, exits)
 
 

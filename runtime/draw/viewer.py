@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING, Any
 
 from ..block import Port, shown
 from .comments import Comments
-from .model import Diagram, diagram, legend
+from .model import Diagram, diagram, inside, legend
 from .paint import svg
 from .scene import Scene, _legend
 from .style import CLUSTER_FILLS, DELAY_MARK, DELAY_WIRE, GREY, INK, MEANING, STATEFUL, STYLE, WIRE
@@ -92,8 +92,9 @@ def _contents(flat: FlatGraph, d: Diagram) -> dict[str, Any]:
         scope = _scope(flat, c)
         node = scope.node
         where = node.where(key=True) if node is not None else None
+        blocks = sum(1 for name, fb in flat.blocks.items() if inside(fb.cluster, c))
         info = {
-            "type": f"subgraph {scope.graph.label}",
+            "type": f"subgraph {scope.graph.label}, {blocks} block{'s' if blocks != 1 else ''}",
             "file": str(scope.graph.source) if scope.graph.source else "",
             "where": str(where or ""),
             "doc": scope.graph.doc or "",
@@ -240,10 +241,12 @@ _PAGE = """<!DOCTYPE html>
 </header>
 <main>
   <svg id="canvas" xmlns="http://www.w3.org/2000/svg"><g id="view"></g></svg>
-  <aside id="details"><p class="hint">Click a block for its type, ports, parameters and docs.
-  Click + or − on a subgraph to open or close it; drag to pan, wheel to zoom.</p></aside>
+  <aside>
+    <div id="details"><p class="hint">Click a block for its type, ports, parameters and docs.
+    Click + or − on a subgraph to open or close it; drag to pan, wheel to zoom.</p></div>
+    <details id="legend" open><summary>Legend</summary>{legend}</details>
+  </aside>
   <div id="tip" hidden></div>
-  <details id="legend" open><summary>Legend</summary>{legend}</details>
 </main>
 <script type="application/json" id="cpgflow-data">{data}</script>
 <script>

@@ -308,7 +308,7 @@ def test_depth_1_draws_each_subgraph_as_one_box_with_its_ports(loop):
     assert set(groups(svg, "data-block")) == {"drive", "sum", "gain", "delay", "slow"}
     assert set(groups(svg, "data-subgraph")) == {"post"} and not groups(svg, "data-cluster")
     # its ports are the subgraph file's inputs and outputs; an input left to its default is a constant
-    assert texts(groups(svg, "data-subgraph")["post"]) == ["post", "post · 3 blocks", "x", "bias=0.25", "y"]
+    assert texts(groups(svg, "data-subgraph")["post"]) == ["post", "post", "x", "bias=0.25", "y"]
     assert svg_wire(svg, "gain.y", "post.x").find(f"{SVG}path").get("stroke-dasharray") is None
     assert svg_wire(svg, "post.y", "outputs.out") is not None
     assert svg_wire(svg, "delay.y", "sum.in1").find(f"{SVG}path").get("stroke-dasharray")
@@ -335,13 +335,13 @@ def test_depth_closes_subgraphs_in_dot_and_mermaid(loop):
     assert '"gain":o0:e -> "post":i0:w;' in dot
     assert '"post":o0:e -> "output:out":i0:w;' in dot
     mmd = to_mermaid(loop, depth=1)
-    assert "post · 3 blocks" in mmd and "add" not in mmd and "classDef subgraph" in mmd
+    assert "<b>post</b><br/>post" in mmd and "add" not in mmd and "classDef subgraph" in mmd
 
 
 @pytest.mark.parametrize("engine", ENGINES)
 def test_every_engine_draws_the_closed_subgraph(loop, engine):
     svg = to_svg(loop, engine=engine, depth=1)
-    assert "post · 3 blocks" in svg and "inner (inner)" not in svg
+    assert "bias=0.25" in svg and "inner (inner)" not in svg and "neuron" not in svg
 
 
 def test_a_wire_reaching_inside_a_closed_subgraph_leaves_by_a_port_named_by_its_path(tmp_path):
@@ -476,6 +476,7 @@ def test_the_viewer_shows_each_blocks_ports_parameters_and_the_files_comments(tm
     assert boxes["post.neuron"]["info"]["ports"]["out"][0]["state"]
     post = {c["id"]: c for c in data["clusters"]}["post"]
     assert post["info"]["comment"] == "[G] the post-processing"
+    assert post["info"]["type"] == "subgraph post, 3 blocks"
     assert post["info"]["file"].endswith("post.yaml") and post["info"]["where"] == "viewed.yaml:13:3"
     assert [p["name"] for p in post["info"]["ports"]["in"]] == ["x", "bias"]
     assert post["info"]["ports"]["in"][0]["from"] == "gain.y"
