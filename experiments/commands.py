@@ -92,7 +92,7 @@ def _main(args: argparse.Namespace) -> int:
 
     video_request(args)  # a bad --video-* is the command line's error, before the run
     if getattr(args, "from_run", None):
-        from .provenance import repeat_run
+        from .repeat import repeat_run
 
         return repeat_run(args)
     return main_job(args, sets=parse_set(args.set))

@@ -1,4 +1,4 @@
-"""What a run folder says of the run that made it, and repeating that run (``cpgflow run --from``).
+"""What a run folder says of the run that made it (read back by ``cpgflow run --from``).
 
 ``summary.json``'s ``"provenance"`` records everything the run depended on:
 
@@ -13,12 +13,13 @@
   its sha256; the world file too (``graph/world/``);
 - ``versions``: cpgflow, numpy, pybullet, Python, the platform.
 
-The command line itself is the summary's ``"command"``. :func:`repeat_run` reads it back: the
-copied graph with the same ``--set`` (re-applied to it), seed, world file and ticks give a
-bit-identical recording. A run folder of another cpgflow version is refused (exit 2): the
-version fixes the blocks' code and the shipped [D] values, so another version runs another
-model and no repeat could be exact. Another numpy, pybullet or Python is a warning: the model
-is the same, but floating point may differ in the last bits.
+The command line itself is the summary's ``"command"``. :func:`read` reads a folder back for
+``cpgflow run --from`` (experiments/repeat.py): the copied graph with the same ``--set``
+(re-applied to it), seed, world file and ticks give a bit-identical recording. A run folder
+of another cpgflow version is refused (exit 2): the version fixes the blocks' code and the
+shipped [D] values, so another version runs another model and no repeat could be exact.
+Another numpy, pybullet or Python is a warning: the model is the same, but floating point may
+differ in the last bits.
 """
 
 from __future__ import annotations
@@ -37,15 +38,12 @@ from typing import Any
 import numpy as np
 from pydantic import BaseModel
 
-from cpgflow.runtime import Graph, parse_set
-from cpgflow.runtime.cliargs import CommandLineError, option_error
+from cpgflow.runtime import Graph
+from cpgflow.runtime.cliargs import option_error
 
 #: the layout of "provenance"; a folder of another layout is refused by --from
 FORMAT = 1
 GRAPH_DIR, WORLD_DIR = "graph", "world"
-#: the options that say what a main-job run is: --from takes them from the folder, not from the
-#: command line
-REPEATED = ("--world", "--seed", "--seconds", "--ticks", "--set", "--nonfinite")
 VERSIONED = ("cpgflow", "numpy", "pybullet")
 
 
@@ -182,11 +180,6 @@ def record(
 
 
 # ----- cpgflow run --from -------------------------------------------------------------------------
-def _given(args: argparse.Namespace, option: str) -> bool:
-    argv = getattr(args, "argv", None) or sys.argv
-    return any(a == option or a.startswith(option + "=") for a in argv)
-
-
 def read(folder: str) -> dict[str, Any]:
     """The summary of run folder ``folder`` with its provenance, checked for a repeat (an error
     of ``--from`` otherwise)."""
@@ -250,36 +243,3 @@ def read(folder: str) -> dict[str, Any]:
                 file=sys.stderr,
             )
     return summary
-
-
-def repeat_run(args: argparse.Namespace) -> int:
-    """``cpgflow run --from FOLDER [--out OUT]``: the main job of FOLDER again, from its copy of
-    the graph, with its --set, seed, world and ticks, into OUT (default FOLDER-repeat)."""
-    from .closed_loop.main_job import main_job
-
-    for option in REPEATED:
-        if _given(args, option):
-            raise CommandLineError(
-                f"{option}: --from {args.from_run} repeats the run with the {option} it recorded; "
-                "give only --out, --quiet, --gui (and the video options) with --from"
-            )
-    folder = Path(args.from_run)
-    out = Path(args.out) if args.out else folder.resolve().with_name(folder.resolve().name + "-repeat")
-    if out.resolve() == folder.resolve():
-        raise option_error(
-            "--out", args.out, "is the folder --from repeats: a repeat never overwrites its run"
-        )
-    prov = read(args.from_run)["provenance"]
-    copies = folder / prov["graph"]["folder"]
-    again = argparse.Namespace(**vars(args))
-    again.out, again.seed, again.nonfinite = str(out), prov["seed"], prov["nonfinite"]
-    again.world, again.seconds, again.ticks = None, None, prov["ticks"]
-    again.set = [s["given"] for s in prov["sets"]]
-    world = copies / prov["graph"]["world_file"] if prov["graph"].get("world_file") else None
-    return main_job(
-        again,
-        sets=parse_set(again.set),
-        graph=copies / prov["graph"]["file"],
-        world_file=world,
-        repeat_of=str(folder),
-    )
