@@ -93,10 +93,12 @@ def _sample(key: str) -> str:
         fill, stroke = CLUSTER_FILLS[0], "#aaaaaa"
     look = ' style="rounded"' if key in (*STATEFUL, "terminal", "cluster", "subgraph") else ""
     border = 2 if key in STATEFUL else 1
-    return (
+    size = ("18", "4") if key == "subgraph" else ("22", "8")
+    table = (
         f'<table border="{border}" cellborder="0" cellspacing="0" bgcolor="{fill}" color="{stroke}"{look}>'
-        '<tr><td width="22" height="8"></td></tr></table>'
+        f'<tr><td width="{size[0]}" height="{size[1]}"></td></tr></table>'
     )
+    return _double(table, fill, stroke) if key == "subgraph" else table
 
 
 def _label(box: Box) -> str:
@@ -123,7 +125,16 @@ def _label(box: Box) -> str:
         if i < len(box.outs):
             right = f'<td port="o{i}" align="right">{_h(box.outs[i].label)}</td>'
         rows.append(f"<tr>{left}{right}</tr>")
-    return head + "".join(rows) + "</table>"
+    table = head + "".join(rows) + "</table>"
+    return _double(table, fill, stroke) if box.closed else table
+
+
+def _double(table: str, fill: str, stroke: str) -> str:
+    """A closed subgraph's double outline: its table inside a second one."""
+    return (
+        f'<table border="1" cellborder="0" cellspacing="0" cellpadding="1" bgcolor="{fill}" '
+        f'color="{stroke}" style="rounded"><tr><td>{table}</td></tr></table>'
+    )
 
 
 def _q(text: str) -> str:

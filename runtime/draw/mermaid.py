@@ -16,13 +16,8 @@ def source(d: Diagram) -> str:
 
     def emit(prefix: str, indent: str) -> None:
         for box in members[prefix]:
-            cls = box.kind or "block"
-            if box.terminal:
-                out.append(f'{indent}{ids[box.id]}(["{_m(box.title)}"]):::{cls}')
-                continue
-            text = f"<b>{_m(box.title)}</b><br/>{_m(box.subtitle)}"
-            shape = '("{}")' if box.kind in STATEFUL else '["{}"]'
-            out.append(f"{indent}{ids[box.id]}{shape.format(text)}:::{cls}")
+            text = _m(box.title) if box.terminal else f"<b>{_m(box.title)}</b><br/>{_m(box.subtitle)}"
+            out.append(f"{indent}{ids[box.id]}{_shape(box.kind).format(text)}:::{box.kind or 'block'}")
         for sub in kids[prefix]:
             out.append(f'{indent}subgraph {sub_ids[sub]}["{_m(d.clusters[sub])}"]')
             out.append(f"{indent}  direction LR")
@@ -45,6 +40,14 @@ def source(d: Diagram) -> str:
     return "\n".join(out) + "\n"
 
 
+def _shape(kind: str) -> str:
+    """A box's node shape: a state's rounded, a terminal's a stadium, a closed subgraph's a
+    subroutine (double sides)."""
+    if kind in STATEFUL:
+        return '("{}")'
+    return {"input": '(["{}"])', "output": '(["{}"])', "subgraph": '[["{}"]]'}.get(kind, '["{}"]')
+
+
 def _m(text: str) -> str:
     """Text in a quoted Mermaid label: its quote, entity and markup characters as entity codes."""
     return "".join(f"#{ord(c)};" if c in '"#&<>' else c for c in " ".join(text.splitlines()))
@@ -64,10 +67,7 @@ def _legend(d: Diagram) -> list[str]:
         elif key in ("const", "cluster"):
             out.append(f'    k{i}["{text}"]:::legend')
         else:
-            shape = '("{}")' if key in STATEFUL else '(["{}"])' if key == "terminal" else '["{}"]'
-            cls = (
-                next(b.kind for b in d.boxes.values() if b.terminal) if key == "terminal" else key or "block"
-            )
-            out.append(f"    k{i}{shape.format(text)}:::{cls}")
+            kind = next(b.kind for b in d.boxes.values() if b.terminal) if key == "terminal" else key
+            out.append(f"    k{i}{_shape(kind).format(text)}:::{kind or 'block'}")
     out.append("  end")
     return [*out, *links, "  classDef legend fill:#ffffff,stroke:#cccccc"]

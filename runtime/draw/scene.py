@@ -109,12 +109,12 @@ def compose(lay: Layout) -> Scene:
         items.append(group)
     for box in d.boxes.values():
         items.append(_box_group(lay, box))
-    key, width, height = _legend(legend(d), lay.width, lay.total_height)
+    key, width, height = legend_group(legend(d), lay.width, lay.total_height)
     items.append(key)
     return Scene(d.title, width, height, items)
 
 
-def _legend(keys: list[str], width: float, top: float) -> tuple[Group, float, float]:
+def legend_group(keys: list[str], width: float, top: float) -> tuple[Group, float, float]:
     """The legend below the diagram, its entries in rows as wide as the diagram (at least 480):
     the group, and the scene's width and height with it."""
     width = max(width, 480.0)
@@ -150,18 +150,16 @@ def _sample(key: str, x: float, y: float) -> list[Item]:
         return [Rect(x, y, SAMPLE, 11, CLUSTER_FILLS[0], "#aaaaaa", 1.0, 4.0)]
     if key == "terminal":
         return [Rect(x, y, SAMPLE, 11, *colours("input"), 1.0, 5.5)]
-    stateful = key in STATEFUL
-    return [
-        Rect(
-            x,
-            y,
-            SAMPLE,
-            11,
-            *colours(key),
-            1.8 if stateful else 1.0,
-            4.0 if stateful or key == "subgraph" else 1.0,
-        )
-    ]
+    return _outline(key, x, y, SAMPLE, 11, 4.0 if key in (*STATEFUL, "subgraph") else 1.0)
+
+
+def _outline(kind: str, x: float, y: float, w: float, h: float, radius: float) -> list[Item]:
+    """A box's outline in the look of its kind: a state's bold, a closed subgraph's double."""
+    fill, stroke = colours(kind)
+    rect = Rect(x, y, w, h, fill, stroke, 1.8 if kind in STATEFUL else 1.0, radius)
+    if kind != "subgraph":
+        return [rect]
+    return [rect, Rect(x + 2.5, y + 2.5, w - 5, h - 5, "none", stroke, 0.7, max(radius - 2.5, 1.0))]
 
 
 def _box_group(lay: Layout, box: Box) -> Group:
@@ -180,9 +178,8 @@ def _box_group(lay: Layout, box: Box) -> Group:
                 Rect(px - 2.5, y + h / 2 - 2.5, 5, 5, stroke, stroke, 0.5, 2.5),
             ],
         )
-    stateful = box.kind in STATEFUL
     items: list[Item] = [
-        Rect(x, y, w, h, fill, stroke, 1.8 if stateful else 1.0, 8.0 if stateful or box.closed else 3.0),
+        *_outline(box.kind, x, y, w, h, 8.0 if box.kind in STATEFUL or box.closed else 3.0),
         Text(x + w / 2, y + 15, box.title, 11, anchor="middle", bold=True),
         Text(x + w / 2, y + 27, box.subtitle, 9, "#666666", anchor="middle"),
         Path((x, y + HEAD), [((x + w, y + HEAD),)], stroke, 0.5),

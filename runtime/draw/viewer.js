@@ -254,6 +254,7 @@
     }
     const stateful = D.look.stateful.includes(b.kind);
     el("rect", { x, y, width: w, height: h, rx: stateful || closed ? 8 : 3, fill, stroke, "stroke-width": stateful ? 1.8 : 1 }, g);
+    if (closed) el("rect", { x: x + 2.5, y: y + 2.5, width: w - 5, height: h - 5, rx: 5.5, fill: "none", stroke, "stroke-width": 0.7 }, g);
     el("text", { x: x + w / 2, y: y + 15, "font-size": 11, "font-weight": "bold", "text-anchor": "middle" }, g, b.title);
     el("text", { x: x + w / 2, y: y + 27, "font-size": 9, fill: "#666666", "text-anchor": "middle" }, g, b.subtitle);
     el("path", { d: `M${x},${y + HEAD} L${x + w},${y + HEAD}`, stroke, "stroke-width": 0.5 }, g);

@@ -19,7 +19,7 @@ from ..block import Port, shown
 from .comments import Comments
 from .model import Diagram, diagram, inside, legend
 from .paint import svg
-from .scene import Scene, _legend
+from .scene import Scene, legend_group
 from .style import CLUSTER_FILLS, DELAY_MARK, DELAY_WIRE, GREY, INK, MEANING, STATEFUL, STYLE, WIRE
 
 if TYPE_CHECKING:
@@ -48,7 +48,7 @@ def page(graph: Graph, levels: int | None = None) -> str:
     }
     # a viewer can close any subgraph: its legend says how a closed one looks
     keys = [k for k in MEANING if k in legend(d) or (k == "subgraph" and d.clusters)]
-    key, width, height = _legend(keys, 480.0, 0.0)
+    key, width, height = legend_group(keys, 480.0, 0.0)
     key_svg = svg(Scene("legend", width, height, [key]))
     # "</" would end the script element early: JSON allows "<\/" for it
     text = json.dumps(data, ensure_ascii=True, separators=(",", ":")).replace("</", "<\\/")
