@@ -365,7 +365,8 @@
     for (let p = home; p; p = parentOf(p)) opened.add(p);
     render();
     select(id);
-    const [x, y, w, h] = placed.has(id) ? Object.values(placed.get(id)).slice(0, 4) : frames.get(id);
+    const p = placed.get(id);
+    const [x, y, w, h] = p ? [p.x, p.y, p.w, p.h] : frames.get(id);
     const k = Math.max(1, zoom.k);
     const r = canvas.getBoundingClientRect();
     Object.assign(zoom, { k, x: r.width / 2 - (x + w / 2) * k, y: r.height / 2 - (y + h / 2) * k });
