@@ -46,6 +46,9 @@ MIN_SIDE, MAX_SIZE = 16, (3840, 2160)
 FOLLOW_S = 1.0
 #: frames per task handed to a worker (small: the frames come back in order, and few wait)
 CHUNK = 8
+#: frames a worker process is worth starting for (its imports, world and EGL context take
+#: seconds): a shorter clip is drawn in this process, unless ``--video-workers`` says otherwise
+FRAMES_PER_WORKER = 60
 
 
 def video_camera() -> Camera:
@@ -98,7 +101,7 @@ def add_video_options(p, always: bool = False) -> None:
         "--video-workers",
         type=positive_int,
         metavar="N",
-        help="rendering processes (default: one per core)",
+        help=f"rendering processes (default: one per core, at most one per {FRAMES_PER_WORKER} frames)",
     )
 
 
@@ -304,7 +307,8 @@ def write_video(
         writers.append(writer)
     bar = Progress(len(p.t), "video", enabled=progress)
     renderer, done = "-", 0
-    workers = min(opts.workers or os.cpu_count() or 1, math.ceil(len(p.t) / CHUNK))
+    workers = opts.workers or min(os.cpu_count() or 1, len(p.t) // FRAMES_PER_WORKER)
+    workers = max(1, min(workers, math.ceil(len(p.t) / CHUNK)))
     try:
         for backend, chunk in frames(poses, p, opts.size, workers, camera):
             renderer = backend
@@ -331,14 +335,14 @@ def write_video(
 # ----- run folders --------------------------------------------------------------------------------
 def load_poses(path: Path) -> Poses:
     """The poses a run saved at ``path``, or an error saying why there are none."""
-    from cpgflow.robots.render import Poses
-
     if not path.is_file():
         raise RunError(
             f"no {path.name}: not a run folder of cpgflow run (or the run was killed before it ended); "
             "run it again",
             Location(str(path)),
         )
+    from cpgflow.robots.render import Poses
+
     try:
         return Poses.load(path)
     except Exception as exc:  # a damaged file

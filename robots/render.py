@@ -27,6 +27,7 @@ from pathlib import Path
 
 import numpy as np
 import pybullet
+import pybullet_data
 
 from . import worlds as _worlds
 from .camera import Camera
@@ -158,12 +159,21 @@ class _Scene(Hexapod):
                     physicsClientId=cid,
                 )
         if self.plugin >= 0:
-            # the plugin crashes (SIGSEGV) when a body without a visual shape (the floor plane of a
-            # world without terrain) is the first body it sees: an invisible speck comes first
-            speck = pybullet.createVisualShape(
-                pybullet.GEOM_SPHERE, radius=1e-3, rgbaColor=[0, 0, 0, 0], physicsClientId=cid
+            # EGL draws no collision-only plane, so the world's floor gets pybullet's checkered
+            # plane to show it; and first: the plugin crashes (SIGSEGV) when a body without a
+            # visual shape is the first it sees (the floor of a world without terrain)
+            self.floor_visual = pybullet.loadURDF(
+                os.path.join(pybullet_data.getDataPath(), "plane.urdf"), [0, 0, -100], physicsClientId=cid
             )
-            pybullet.createMultiBody(0, -1, speck, basePosition=[0, 0, -100], physicsClientId=cid)
+        return cid
+
+    def _build(self, cid: int, sensors, seed: int) -> None:
+        super()._build(cid, sensors, seed)
+        if self.plugin >= 0:
+            (_, _, z), _ = pybullet.getBasePositionAndOrientation(self.env.floor_id, physicsClientId=cid)
+            pybullet.resetBasePositionAndOrientation(
+                self.floor_visual, [0, 0, z - 1e-3], [0, 0, 0, 1], physicsClientId=cid
+            )
         return cid
 
 
