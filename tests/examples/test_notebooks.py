@@ -2,6 +2,7 @@
 real Jupyter kernel, from a folder outside the repository; any cell that raises fails the test."""
 
 import base64
+import re
 from pathlib import Path
 
 import nbformat
@@ -78,8 +79,14 @@ def test_quickstart_swap_and_restore_repeat_the_run(executed):
     assert "# The smallest recurrent network" in text
 
 
-def test_closed_loop_notebook_walks(executed):
+def test_closed_loop_notebook_walks_and_shows_its_video(executed):
     book = executed("closed_loop.ipynb")
-    assert "ticks (4.0 s simulated)" in _text(book)
+    text = _text(book)
+    assert "ticks (4.0 s simulated)" in text
     summary = [o.data["text/plain"] for o in _outputs(book, "execute_result") if "distance_m" in str(o.data)]
     assert summary and "'falls': 0" in summary[0]
+    # 4 s at 8 frames per second, frame 0 included; embedded in the page as an MP4
+    assert re.search(r"video: 33 frames, 320x180 at 8 fps, .+ renderer in", text)
+    html = [o.data["text/html"] for o in _outputs(book, "execute_result") if "text/html" in o.data]
+    video = [h for h in html if "<video" in h]
+    assert video and re.search(r'src="data:video/mp4;base64,([A-Za-z0-9+/=]{1000,})"', video[0])
