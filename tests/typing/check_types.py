@@ -8,6 +8,8 @@ builtin types below (``int``, ``float | None``) are the ones that then fail.
 
 from typing import assert_type
 
+from cpgflow.experiments.closed_loop import closed_loop_graph
+from cpgflow.robots.channels import CHANNELS
 from cpgflow.runtime import Graph, Recording, Simulator
 from cpgflow.runtime.flatten import FlatGraph
 
@@ -23,3 +25,7 @@ with graph.build() as sim:
     rec = sim.run(10)
     assert_type(rec, Recording)
     assert_type(rec.ticks, int)
+
+# the other packages ship their py.typed too
+assert_type(closed_loop_graph(world="flat"), Graph)
+assert_type(CHANNELS[0].range, tuple[float, float])
