@@ -178,8 +178,7 @@ def stage(dest: Path, rev: str | None) -> None:
         shutil.copytree(src / pkg, dest / "cpgflow" / pkg, ignore=ignore)
     shutil.copytree(src / "tests", dest / "tests", ignore=ignore)
     shutil.copytree(src / "examples", dest / "examples", ignore=ignore)
-    (dest / "docs").mkdir()
-    shutil.copy2(src / "docs" / "controller.md", dest / "docs" / "controller.md")
+    shutil.copytree(src / "docs", dest / "docs", ignore=ignore)
     for name in ("README.md", "pyproject.toml"):  # pytest's options and markers live in pyproject
         shutil.copy2(src / name, dest / name)
     shutil.copy2(src / "benchmarks" / "mutmut.cfg", dest / "setup.cfg")
