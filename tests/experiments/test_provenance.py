@@ -35,7 +35,8 @@ def arrays(folder: Path) -> dict[str, np.ndarray]:
 
 
 def summary(folder: Path) -> dict:
-    return json.loads((folder / "summary.json").read_text())
+    """The folder's summary.json, read as strict JSON (no NaN, no Infinity)."""
+    return json.loads((folder / "summary.json").read_text(), parse_constant=lambda c: pytest.fail(c))
 
 
 @pytest.fixture(scope="module")
