@@ -92,7 +92,8 @@ def _contents(flat: FlatGraph, d: Diagram) -> dict[str, Any]:
         scope = _scope(flat, c)
         node = scope.node
         where = node.where(key=True) if node is not None else None
-        blocks = sum(1 for name, fb in flat.blocks.items() if inside(fb.cluster, c))
+        blocks = sum(1 for fb in flat.blocks.values() if inside(fb.cluster, c))
+        shown_by = {i: box_port for box_port, i in closed.exits.items()}  # out port -> (box, port)
         info = {
             "type": f"subgraph {scope.graph.label}, {blocks} block{'s' if blocks != 1 else ''}",
             "file": str(scope.graph.source) if scope.graph.source else "",
@@ -101,10 +102,15 @@ def _contents(flat: FlatGraph, d: Diagram) -> dict[str, Any]:
             "comment": notes.of_key(where, entry=True),
             "ports": {
                 "in": [
-                    _port(_bound_port(flat, scope, p.name), _bound_text(scope, p.name))
+                    _port(
+                        _bound_port(flat, scope, p.name), str(scope.bindings.get(p.name) or "not connected")
+                    )
                     for p in closed.box.ins
                 ],
-                "out": [{"name": p.name} for p in closed.box.outs],
+                "out": [
+                    _port(_renamed(flat, shown_by[i], p.name)) if i in shown_by else {"name": p.name}
+                    for i, p in enumerate(closed.box.outs)
+                ],
             },
         }
         clusters.append(
@@ -195,18 +201,16 @@ def _port(p: Port, source: str | None = None) -> dict[str, Any]:
 
 
 def _bound_port(flat: FlatGraph, scope: Any, name: str) -> Port:
-    src = scope.bindings.get(name)
-    spec = scope.graph.inputs.get(name)
-    if src is None:
-        dtype = spec.dtype if spec is not None and spec.dtype else "float64"
-        return Port(name, dtype, tuple(spec.shape or ()) if spec is not None else ())
-    have = flat.port_of(src)
-    return Port(name, have.dtype, have.shape, spec.unit if spec else None, doc=spec.doc or "" if spec else "")
+    """A subgraph's input as a port: typed as what drives it, else as its file declares it."""
+    spec, src = scope.graph.inputs[name], scope.bindings.get(name)
+    have = flat.port_of(src) if src is not None else Port(name, spec.dtype or "float64", spec.shape or ())
+    return Port(name, have.dtype, have.shape, spec.unit, doc=spec.doc or "")
 
 
-def _bound_text(scope: Any, name: str) -> str:
-    src = scope.bindings.get(name)
-    return str(src) if src is not None else "not connected"
+def _renamed(flat: FlatGraph, box_port: tuple[str, int], name: str) -> Port:
+    """The output port of a block inside a subgraph, as the subgraph's output ``name``."""
+    port = list(flat.blocks[box_port[0]].out_ports.values())[box_port[1]]
+    return Port(name, port.dtype, port.shape, port.unit, port.range, port.doc, state=port.state)
 
 
 def _scope(flat: FlatGraph, prefix: str) -> Any:

@@ -483,6 +483,7 @@ def test_the_viewer_shows_each_blocks_ports_parameters_and_the_files_comments(tm
     assert post["box"]["ins"] == [["x", "x", False], ["bias", "bias=0.25", True]]
     assert post["feeds"][0] == ["gain", 0, False] and post["feeds"][1] is None
     assert post["exits"] == {"post.inner.g#0": 0}
+    assert post["info"]["ports"]["out"] == [{"name": "y", "dtype": "float64", "shape": [], "doc": "k·u"}]
 
 
 # ----- the shipped diagrams --------------------------------------------------------------------
