@@ -40,6 +40,8 @@ POSES, VIDEO, GIF = "poses.npz", "video.mp4", "video.gif"
 DEFAULT_FPS, DEFAULT_SIZE = 15.0, (640, 360)
 #: frames per second at most: the poses are recorded at the control rate (27 per second)
 MAX_FPS = 60.0
+#: simulated seconds per second of video at most (a time-lapse of the 600 s main job in 6 s)
+MAX_SPEED = 100.0
 #: pixels: width and height are even (H.264's 4:2:0 colour) and at most 4K
 MIN_SIDE, MAX_SIZE = 16, (3840, 2160)
 #: seconds the camera's target is averaged over
@@ -68,6 +70,19 @@ def fps_value(text: str) -> float:
     return x
 
 
+def speed_value(text: str) -> float:
+    """``--video-speed``: simulated seconds per second of video, a number > 0 and at most MAX_SPEED."""
+    try:
+        x = float(text)
+    except ValueError:
+        x = math.nan
+    if not (math.isfinite(x) and 0 < x <= MAX_SPEED):
+        raise argparse.ArgumentTypeError(
+            f"simulated seconds per second of video: a number > 0 and <= {MAX_SPEED:g}"
+        )
+    return x
+
+
 def size_value(text: str) -> tuple[int, int]:
     """``--video-size``: WIDTHxHEIGHT, both even, from MIN_SIDE to MAX_SIZE."""
     m = re.fullmatch(r"\s*(\d+)[xX](\d+)\s*", text)
@@ -92,6 +107,12 @@ def add_video_options(p, always: bool = False) -> None:
         "--video-fps", type=fps_value, metavar="FPS", help=f"frames per second (default {DEFAULT_FPS:g})"
     )
     p.add_argument(
+        "--video-speed",
+        type=speed_value,
+        metavar="X",
+        help="simulated seconds per second of video (default 1; 10: a time-lapse, ten times as fast)",
+    )
+    p.add_argument(
         "--video-size",
         type=size_value,
         metavar="WxH",
@@ -108,6 +129,7 @@ def add_video_options(p, always: bool = False) -> None:
 @dataclass(frozen=True)
 class VideoOptions:
     fps: float = DEFAULT_FPS
+    speed: float = 1.0
     size: tuple[int, int] = DEFAULT_SIZE
     gif: bool = False
     workers: int | None = None
@@ -120,7 +142,7 @@ def video_request(args: argparse.Namespace, always: bool = False) -> VideoOption
     ``--gif`` is an error."""
     wanted = always or getattr(args, "video", False) or getattr(args, "gif", False)
     if not wanted:
-        for name in ("fps", "size", "workers"):
+        for name in ("fps", "speed", "size", "workers"):
             value = getattr(args, f"video_{name}", None)
             if value is not None:
                 shown = "x".join(map(str, value)) if name == "size" else f"{value:g}"
@@ -128,6 +150,7 @@ def video_request(args: argparse.Namespace, always: bool = False) -> VideoOption
         return None
     return VideoOptions(
         fps=getattr(args, "video_fps", None) or DEFAULT_FPS,
+        speed=getattr(args, "video_speed", None) or 1.0,
         size=getattr(args, "video_size", None) or DEFAULT_SIZE,
         gif=getattr(args, "gif", False),
         workers=getattr(args, "video_workers", None),
@@ -150,16 +173,18 @@ class Plan:
 def plan(
     poses: Poses, opts: VideoOptions, periods: np.ndarray | None = None, dt: float | None = None
 ) -> Plan:
-    """The frames of ``poses`` from ``opts.start`` to ``opts.end`` (default: the last pose) at
-    ``opts.fps``; ``periods`` (the recording's p per tick of ``dt`` s) labels each frame."""
+    """The frames of ``poses`` from ``opts.start`` to ``opts.end`` (default: the last pose),
+    ``opts.fps`` per second of video, each second of video ``opts.speed`` simulated seconds;
+    ``periods`` (the recording's p per tick of ``dt`` s) labels each frame."""
     from cpgflow.robots.render import BASE, follow
 
     from .closed_loop.metrics import GAIT_NAMES
 
     last = float(poses.t[-1]) if len(poses.t) else 0.0
     end = last if opts.end is None else min(opts.end, last)
-    n = max(0, int(math.floor((end - opts.start) * opts.fps + 1e-9)) + 1) if end >= opts.start else 0
-    t = opts.start + np.arange(n) / opts.fps
+    step = opts.speed / opts.fps  # simulated seconds from one frame to the next
+    n = max(0, int(math.floor((end - opts.start) / step + 1e-9)) + 1) if end >= opts.start else 0
+    t = opts.start + np.arange(n) * step
     # the pose nearest each frame's time
     rows = np.clip(np.searchsorted(poses.t, t - 1e-9), 0, max(len(poses.t) - 1, 0))
     prev = np.maximum(rows - 1, 0)
@@ -265,7 +290,9 @@ class Written:
 
         w, h = opts.size
         return (
-            f"video: {self.frames} frames, {w}x{h} at {opts.fps:g} fps, {NAMES.get(self.renderer, '-')} "
+            f"video: {self.frames} frames, {w}x{h} at {opts.fps:g} fps"
+            + (f" ({opts.speed:g}x)" if opts.speed != 1 else "")
+            + f", {NAMES.get(self.renderer, '-')} "
             f"renderer in {self.workers} process{'es' if self.workers > 1 else ''}, {self.wall_s:.1f} s "
             f"-> {', '.join(map(str, self.paths))}"
         )
@@ -293,7 +320,10 @@ def write_video(
         raise RunError("no frames: the run recorded no poses in the time asked for", Location(str(out)))
     targets = [(out, {"codec": "libx264", "quality": 7, "pix_fmt_out": "yuv420p"})]
     if gif is not None:  # one palette for the whole clip, made by ffmpeg from every frame
-        palette = "split[a][b];[a]palettegen=stats_mode=full[p];[b][p]paletteuse=dither=bayer:bayer_scale=4"
+        palette = (
+            "split[a][b];[a]palettegen=max_colors=128[p];"
+            "[b][p]paletteuse=dither=bayer:bayer_scale=3:diff_mode=rectangle"  # only what changed
+        )
         targets.append(
             (gif, {"codec": "gif", "quality": None, "pix_fmt_out": "pal8", "output_params": ["-vf", palette]})
         )

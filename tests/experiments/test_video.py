@@ -95,12 +95,11 @@ def test_render_of_the_run_folder_gives_the_same_frames(run_dir, tmp_path, capsy
     assert again.shape == before.shape
     assert np.abs(again.astype(int) - before).mean() < 2  # the same pictures (H.264 may differ a bit)
     assert "video: 16 frames" in capsys.readouterr().out
-    # a window of the run, at another rate
-    assert (
-        main(["render", str(out), "--video-size", "96x54", "--video-fps", "4", "--start", "1", "--end", "2"])
-        == 0
-    )
+    # a window of the run at another rate, twice as fast: t = 1, 1.5, ..., 3
+    window = ["--video-size", "96x54", "--video-fps", "4", "--video-speed", "2", "--start", "1", "--end", "3"]
+    assert main(["render", str(out), *window, "--video-workers", "2"]) == 0  # in two processes
     assert frames_of(out / "video.mp4").shape == (5, 54, 96, 3)
+    assert "5 frames, 96x54 at 4 fps (2x), " in capsys.readouterr().out
 
 
 @pytest.mark.parametrize(
@@ -108,6 +107,7 @@ def test_render_of_the_run_folder_gives_the_same_frames(run_dir, tmp_path, capsy
     [
         (["run", "--video", "--video-fps", "0"], "command line: --video-fps 0: frames per second"),
         (["run", "--video", "--video-fps", "nan"], "command line: --video-fps nan: frames per second"),
+        (["run", "--gif", "--video-speed", "-1"], "command line: --video-speed -1: simulated seconds"),
         (
             ["run", "--video", "--video-size", "641x360"],
             "command line: --video-size 641x360: expected WIDTHxHEIGHT",
