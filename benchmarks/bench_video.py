@@ -3,9 +3,9 @@ makes it (experiments/video.py). Target: the clip in at most 40 s of wall time o
 
     python benchmarks/bench_video.py [--seconds 30] [--repeats 3] [--frames 40] [--workers N]
 
-- the run: the main job for S simulated seconds, recording its poses (``poses.npz``), timed
-  alone (one process);
-- the clip: ``video_of_run`` of that folder, the frames drawn in ``--workers`` processes
+- the command: ``cpgflow run --seconds S --video`` in all (the run, then its clip), the MP4 read
+  back;
+- the clip again: ``video_of_run`` of that folder, the frames drawn in ``--workers`` processes
   (default: one per core), median of R repeats, with the renderer the output names (EGL where
   its plugin loads);
 - per frame: one Renderer in this process drawing ``--frames`` recorded poses of the run, for
@@ -17,12 +17,14 @@ The machine's load average is printed first: on a shared machine every figure is
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import statistics
 import tempfile
 import time
 from pathlib import Path
 
+import imageio.v3 as iio
 import numpy as np
 
 from cpgflow.experiments import video
@@ -49,10 +51,16 @@ def run(seconds: float, repeats: int, frames: int, workers: int | None) -> None:
     print(f"load average {' '.join(f'{x:.2f}' for x in os.getloadavg())}, {os.cpu_count()} cores")
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "run"
+        command = ["run", "--seconds", f"{seconds:g}", "--video", "--out", str(out), "--quiet"]
         t = time.perf_counter()
-        assert main(["run", "--seconds", str(seconds), "--out", str(out), "--quiet"]) == 0
-        run_s = time.perf_counter() - t
-        print(f"run:  {seconds:g} s simulated in {run_s:.1f} s (poses recorded every tick)")
+        assert main(command) == 0
+        command_s = time.perf_counter() - t
+        n = len(iio.imread(out / video.VIDEO, index=None, plugin="FFMPEG"))
+        summary = json.loads((out / "summary.json").read_text())
+        print(
+            f"cpgflow {' '.join(command[:4])}: {command_s:.1f} s in all (the run {summary['wall_s']:.1f} s), "
+            f"{n} frames read back (target <= 40 s)"
+        )
         opts = video.VideoOptions(fps=video.DEFAULT_FPS, size=size, workers=workers)
         walls, written = [], None
         for _ in range(repeats):
@@ -63,7 +71,7 @@ def run(seconds: float, repeats: int, frames: int, workers: int | None) -> None:
         print(
             f"clip: {written.frames} frames {size[0]}x{size[1]} at {opts.fps:g} fps, {written.renderer} in "
             f"{written.workers} processes: median {clip:.1f} s of {repeats} "
-            f"({', '.join(f'{w:.1f}' for w in walls)}); with the run {run_s + clip:.1f} s (target <= 40 s)"
+            f"({', '.join(f'{w:.1f}' for w in walls)})"
         )
         poses = video.load_poses(out / video.POSES)
         for renderer in ("egl", "tiny"):
