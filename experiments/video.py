@@ -59,28 +59,25 @@ def video_camera() -> Camera:
 
 
 # ----- options ------------------------------------------------------------------------------------
-def fps_value(text: str) -> float:
-    """``--video-fps``: a number > 0 and at most MAX_FPS."""
+def _up_to(text: str, high: float, what: str) -> float:
+    """A number > 0 and at most ``high``; else the error says it is ``what``."""
     try:
         x = float(text)
     except ValueError:
         x = math.nan
-    if not (math.isfinite(x) and 0 < x <= MAX_FPS):
-        raise argparse.ArgumentTypeError(f"frames per second: a number > 0 and <= {MAX_FPS:g}")
+    if not (math.isfinite(x) and 0 < x <= high):
+        raise argparse.ArgumentTypeError(f"{what}: a number > 0 and <= {high:g}")
     return x
+
+
+def fps_value(text: str) -> float:
+    """``--video-fps``: a number > 0 and at most MAX_FPS."""
+    return _up_to(text, MAX_FPS, "frames per second")
 
 
 def speed_value(text: str) -> float:
-    """``--video-speed``: simulated seconds per second of video, a number > 0 and at most MAX_SPEED."""
-    try:
-        x = float(text)
-    except ValueError:
-        x = math.nan
-    if not (math.isfinite(x) and 0 < x <= MAX_SPEED):
-        raise argparse.ArgumentTypeError(
-            f"simulated seconds per second of video: a number > 0 and <= {MAX_SPEED:g}"
-        )
-    return x
+    """``--video-speed``: simulated seconds per second of video, > 0 and at most MAX_SPEED."""
+    return _up_to(text, MAX_SPEED, "simulated seconds per second of video")
 
 
 def size_value(text: str) -> tuple[int, int]:
