@@ -60,6 +60,7 @@ plugins:
       handlers:
         python:
           options:
+            extensions: [docs/hooks.py:ReSTAsMarkdown]
             docstring_style: sphinx
             show_source: false
             show_root_heading: true

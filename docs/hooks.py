@@ -3,8 +3,10 @@
 A page that holds the line ``<!-- cpgflow: schema -->`` gets the graph file format's reference in
 its place, rendered from the JSON Schema that ``cpgflow schema`` prints; ``<!-- cpgflow: blocks
 -->`` gets the block library, rendered from ``cpgflow blocks --json`` (every registered block
-type of every installed block library, plug-ins included) and each type's docstring. Nothing is
-copied by hand, so the site cannot fall behind the code.
+type of every installed block library, plug-ins included) and each type's docstring;
+``<!-- cpgflow: modules PACKAGE -->`` an API reference entry for each module of PACKAGE. Nothing
+is copied by hand, so the site cannot fall behind the code. The API reference reads the reST
+docstrings as Markdown through the griffe extension :class:`ReSTAsMarkdown`.
 """
 
 from __future__ import annotations
@@ -24,14 +26,41 @@ from pathlib import Path
 from typing import Any
 
 try:
+    import griffe
     from mkdocs.plugins import event_priority
-except ImportError:  # the test suite renders the pages without mkdocs installed
+except ImportError:  # the test suite renders the pages without the docs extra installed
+    griffe = None
     event_priority = lambda priority: lambda f: f  # noqa: E731
 
 SCHEMA_MARK = "<!-- cpgflow: schema -->"
 BLOCKS_MARK = "<!-- cpgflow: blocks -->"
+#: ``<!-- cpgflow: modules PACKAGE -->``: one mkdocstrings entry per module of PACKAGE
+MODULES_MARK = re.compile(r"<!-- cpgflow: modules ([\w.]+) -->")
 
 
+# ----- docstrings ---------------------------------------------------------------------------------
+_ROLE = re.compile(r":(?:class|func|meth|mod|attr|data|obj|exc):`~?([^`]+)`")
+
+
+def _markdown(rest: str) -> str:
+    """reST of a docstring as Markdown: roles become code, ``::`` that opens a literal block
+    becomes ``:`` (the indented block after it is code in Markdown too)."""
+    rest = _ROLE.sub(lambda m: f"`{m.group(1).rsplit('.', 1)[-1]}`", rest)
+    return re.sub(r"::$", ":", rest, flags=re.M)
+
+
+if griffe is not None:
+
+    class ReSTAsMarkdown(griffe.Extension):
+        """Griffe extension (mkdocs.yml, ``docs/hooks.py:ReSTAsMarkdown``): the API reference
+        shows cpgflow's reST docstrings as Markdown, as the block library page does."""
+
+        def on_instance(self, *, obj, **kwargs) -> None:
+            if obj.docstring is not None:
+                obj.docstring.value = _markdown(obj.docstring.value)
+
+
+# ----- mkdocs events ------------------------------------------------------------------------------
 @event_priority(100)  # before mkdocstrings' own on_config, which creates its handlers
 def on_config(config):
     """Point mkdocstrings at the folder that holds cpgflow's sources as ``cpgflow/``."""
@@ -74,7 +103,15 @@ def on_page_markdown(markdown: str, page, config, files) -> str:
         markdown = markdown.replace(SCHEMA_MARK, schema_markdown(_cli("schema")))
     if BLOCKS_MARK in markdown:
         markdown = markdown.replace(BLOCKS_MARK, blocks_markdown(_cli("blocks", "--json")))
-    return markdown
+    return MODULES_MARK.sub(lambda m: modules_markdown(m.group(1)), markdown)
+
+
+def modules_markdown(package: str) -> str:
+    """A mkdocstrings entry for every module of ``package`` (a new module appears by itself)."""
+    import pkgutil
+
+    names = sorted(m.name for m in pkgutil.iter_modules(importlib.import_module(package).__path__))
+    return "\n\n".join(f"::: {package}.{name}" for name in names)
 
 
 @functools.cache
@@ -164,16 +201,6 @@ def schema_markdown(schema: dict[str, Any]) -> str:
 
 
 # ----- the block library ------------------------------------------------------------------------
-_ROLE = re.compile(r":(?:class|func|meth|mod|attr|data|obj|exc):`~?([^`]+)`")
-
-
-def _markdown(rest: str) -> str:
-    """reST of a docstring as Markdown: roles become code, ``::`` that opens a literal block
-    becomes ``:`` (the indented block after it is code in Markdown too)."""
-    rest = _ROLE.sub(lambda m: f"`{m.group(1).rsplit('.', 1)[-1]}`", rest)
-    return re.sub(r"::$", ":", rest, flags=re.M)
-
-
 def _docstring(info: dict[str, Any]) -> str:
     """The block class's whole docstring as Markdown (reST literal blocks ``::`` become code)."""
     try:
