@@ -38,10 +38,10 @@
   expect: 'command line: --output /nonexistent-cli/loop.svg: no folder ''/nonexistent-cli'''
 - id: draw-output-folder
   args: draw ../../graphs/valid/loop.yaml -o /tmp
-  expect: 'command line: --output /tmp: the suffix picks the format, one of .svg, .png, .dot, .mmd'
+  expect: 'command line: --output /tmp: the suffix picks the format, one of .svg, .png, .dot, .mmd, .html'
 - id: draw-bad-suffix
   args: draw ../../graphs/valid/loop.yaml -o /tmp/cpgflow-hostile-never/loop.docx
-  expect: 'command line: --output /tmp/cpgflow-hostile-never/loop.docx: the suffix picks the format, one of .svg, .png, .dot, .mmd'
+  expect: 'command line: --output /tmp/cpgflow-hostile-never/loop.docx: the suffix picks the format, one of .svg, .png, .dot, .mmd, .html'
 - id: draw-set-typo
   args: draw ../../graphs/valid/loop.yaml -o /tmp/cpgflow-hostile-never/loop.svg --set gain.kk=1
   expect: 'command line: --set gain.kk=1: block ''gain'': Gain has no parameter ''kk'' — did you mean ''k''?'
