@@ -106,7 +106,14 @@ def _samples(data: Any) -> np.ndarray:
     except ValueError:
         arr = None
     if arr is None or arr.dtype == object:
-        shapes = [np.shape(x) if not isinstance(x, (str, dict)) else None for x in data]
+        odd = next((i for i, x in enumerate(data) if isinstance(x, (str, dict))), None)
+        if odd is not None:
+            raise param_error(
+                f"Replay parameter 'data': sample {odd} is {shown(data[odd])}, not a number or a "
+                "list of numbers",
+                "data",
+            )
+        shapes = [np.shape(x) for x in data]
         bad = next((i for i, sh in enumerate(shapes) if sh != shapes[0]), 0)
         raise param_error(
             f"Replay parameter 'data': ragged: sample {bad} has shape {shapes[bad]}, sample 0 has "

@@ -364,11 +364,11 @@ class Block:
         ``"varies"``; none for a block whose resource gives it), doc."""
         d: dict[str, Any] = {"name": s.name, "type": type_str(s.dtype, s.shape)}
         if init is not None:
-            first = init[0].reshape(-1)[:1]
-            if init[0].size and (init[0] == first).all():
-                d["initial"] = first.item()
+            values = init[0].ravel()
+            if values.size and (values == values[0]).all():
+                d["initial"] = values[0].item()
             else:
-                d["initial"] = init[0].tolist() if init[0].size <= 8 else "varies"
+                d["initial"] = init[0].tolist() if values.size <= 8 else "varies"
         if s.doc:
             d["doc"] = s.doc
         return d
