@@ -227,8 +227,11 @@ def _open(world_json: str, params_json: str, size, camera: Camera):
 
 def _start_worker(*init) -> None:
     """A worker process: its own pybullet world (:func:`_open`). It says nothing: stdout goes
-    nowhere, and stderr while pybullet tells its build time."""
+    nowhere, and stderr while pybullet tells its build time. Mesa's software OpenGL draws on one
+    thread here (one worker per core; its default, a thread per core in every worker,
+    oversubscribes the cores: a 451-frame clip took 43-52 s so, 39 s with one thread each)."""
     global _renderer
+    os.environ.setdefault("LP_NUM_THREADS", "1")
     with open(os.devnull, "wb") as null:
         os.dup2(null.fileno(), 1)
         err = os.dup(2)
