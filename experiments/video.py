@@ -215,14 +215,14 @@ def overlay(frame: np.ndarray, text: str) -> np.ndarray:
 _renderer: Any = None  # a worker's Renderer
 
 
-def _open(world_json: str, params_json: str, size, camera: Camera):
+def _open(world_json: str, params_json: str, size, camera: Camera, renderer: str):
     """A Renderer of the run's world and robot."""
     from cpgflow.robots.model import HexapodParams
     from cpgflow.robots.render import Renderer
     from cpgflow.robots.worlds import World
 
     world, params = World.model_validate_json(world_json), HexapodParams.model_validate_json(params_json)
-    return Renderer(world, size, camera, params)
+    return Renderer(world, size, camera, params, renderer)
 
 
 def _start_worker(*init) -> None:
@@ -262,7 +262,10 @@ def frames(
         for k in range(0, n, CHUNK)
     ]
     workers = min(workers or os.cpu_count() or 1, len(tasks))
-    init = (poses.world.model_dump_json(), poses.params.model_dump_json(), size, camera)
+    from cpgflow.robots.render import choose
+
+    # chosen once here: the workers need not try EGL each
+    init = (poses.world.model_dump_json(), poses.params.model_dump_json(), size, camera, choose())
     if workers <= 1:
         global _renderer
         _renderer = _open(*init)
@@ -293,7 +296,7 @@ class Written:
             f"video: {self.frames} frames, {w}x{h} at {opts.fps:g} fps"
             + (f" ({opts.speed:g}x)" if opts.speed != 1 else "")
             + f", {NAMES.get(self.renderer, '-')} "
-            f"renderer in {self.workers} process{'es' if self.workers > 1 else ''}, {self.wall_s:.1f} s "
+            f"in {self.workers} process{'es' if self.workers > 1 else ''}, {self.wall_s:.1f} s "
             f"-> {', '.join(map(str, self.paths))}"
         )
 

@@ -18,8 +18,10 @@ from __future__ import annotations
 
 import contextlib
 import ctypes
+import functools
 import os
 import pkgutil
+import subprocess
 import sys
 from collections.abc import Iterator
 from dataclasses import dataclass
@@ -37,7 +39,7 @@ from .model import N_JOINTS, HexapodParams
 #: the renderers: ``auto`` tries EGL, then falls back to the TinyRenderer
 RENDERERS = ("auto", "egl", "tiny")
 #: the renderers by what they are called in the output
-NAMES = {"egl": "EGL (OpenGL)", "tiny": "TinyRenderer"}
+NAMES = {"egl": "EGL renderer (OpenGL)", "tiny": "TinyRenderer"}
 
 #: a pose vector: base position (m), base orientation quaternion (x, y, z, w), joint angles (rad,
 #: command order), then per predator its position and quaternion
@@ -177,12 +179,51 @@ class _Scene(Hexapod):
         return cid
 
 
+#: the child process that tries the EGL plugin (it ends its process where EGL cannot start)
+_EGL_PROBE = """
+import sys, pybullet
+c = pybullet.connect(pybullet.DIRECT)
+if pybullet.loadPlugin(sys.argv[1], "_eglRendererPlugin", physicsClientId=c) < 0:
+    sys.exit(3)
+pybullet.getCameraImage(8, 8, renderer=pybullet.ER_BULLET_HARDWARE_OPENGL, physicsClientId=c)
+"""
+
+
+@functools.cache
+def egl_works() -> bool:
+    """Whether pybullet's EGL renderer plugin loads and draws here. Tried once per process, in a
+    child process: where no EGL display opens, the plugin ends the process that loads it (exit
+    1, "failed to EGL with glad"), so it cannot fail softly in this one."""
+    loader = pkgutil.get_loader("eglRenderer")
+    if loader is None:
+        return False
+    try:
+        probe = subprocess.run(
+            [sys.executable, "-c", _EGL_PROBE, loader.get_filename()],  # type: ignore[attr-defined]
+            capture_output=True,
+            timeout=120,
+        )
+    except (OSError, subprocess.TimeoutExpired):
+        return False
+    return probe.returncode == 0
+
+
+def choose(renderer: str = "auto") -> str:
+    """``egl`` or ``tiny``: ``auto`` is EGL where :func:`egl_works`, else the TinyRenderer (the
+    environment variable ``CPGFLOW_RENDERER``, ``egl`` or ``tiny``, decides instead)."""
+    if renderer not in RENDERERS:
+        raise ValueError(f"renderer must be one of {', '.join(RENDERERS)}, got {renderer!r}")
+    if renderer == "auto":
+        renderer = os.environ.get("CPGFLOW_RENDERER", "auto")
+    if renderer == "auto":
+        renderer = "egl" if egl_works() else "tiny"
+    return renderer
+
+
 class Renderer:
     """Draws poses of the robot in ``world`` from a :class:`Camera`, ``size`` = (width, height)
-    pixels. ``renderer``: ``auto`` (EGL where the plugin loads, else the TinyRenderer), ``egl``
-    (the same: pybullet cannot tell a plugin that loads but cannot draw), ``tiny``; which one
-    draws is :attr:`backend` (``egl`` or ``tiny``). The environment variable
-    ``CPGFLOW_RENDERER`` (``egl``, ``tiny``) overrides ``auto``."""
+    pixels, with the renderer :func:`choose` picks (``egl``: without trying it first; where EGL
+    cannot start, the plugin ends this process); which one draws is :attr:`backend`."""
 
     def __init__(
         self,
@@ -192,10 +233,7 @@ class Renderer:
         params: HexapodParams | None = None,
         renderer: str = "auto",
     ):
-        if renderer not in RENDERERS:
-            raise ValueError(f"renderer must be one of {', '.join(RENDERERS)}, got {renderer!r}")
-        if renderer == "auto":
-            renderer = os.environ.get("CPGFLOW_RENDERER", "auto")
+        renderer = choose(renderer)
         self.size, self.camera = (int(size[0]), int(size[1])), camera or Camera()
         self.world = _worlds.resolve(world)
         self._scene = _Scene(self.world, params or HexapodParams(), egl=renderer != "tiny")

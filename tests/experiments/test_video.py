@@ -6,7 +6,11 @@ from __future__ import annotations
 
 import contextlib
 import io
+import os
 import re
+import shutil
+import subprocess
+import sys
 
 import imageio.v3 as iio
 import numpy as np
@@ -48,7 +52,7 @@ def test_run_video_reads_back(run_dir):
     assert len({f.tobytes() for f in frames}) == FRAMES
     # the output says which renderer drew the frames, and where they went
     assert re.search(
-        rf"video: {FRAMES} frames, {W}x{H} at {FPS} fps, (EGL \(OpenGL\)|TinyRenderer) renderer", printed
+        rf"video: {FRAMES} frames, {W}x{H} at {FPS} fps, (EGL renderer \(OpenGL\)|TinyRenderer) in ", printed
     )
     assert str(out / "video.mp4") in printed and str(out / "video.gif") in printed
 
@@ -100,6 +104,20 @@ def test_render_of_the_run_folder_gives_the_same_frames(run_dir, tmp_path, capsy
     assert main(["render", str(out), *window, "--video-workers", "2"]) == 0  # in two processes
     assert frames_of(out / "video.mp4").shape == (5, 54, 96, 3)
     assert "5 frames, 96x54 at 4 fps (2x), " in capsys.readouterr().out
+
+
+def test_without_egl_the_tinyrenderer_draws_and_the_output_says_so(run_dir, tmp_path):
+    """Where no EGL display opens, pybullet's plugin would end the process that loads it: the
+    renderer tries it in a child process first and falls back (here: glvnd finds no vendor)."""
+    env = {**os.environ, "__EGL_VENDOR_LIBRARY_FILENAMES": str(tmp_path / "none.json")}
+    env.pop("CPGFLOW_RENDERER", None)
+    out = tmp_path / "run"
+    shutil.copytree(run_dir[0], out)
+    cli = [sys.executable, "-m", "cpgflow.runtime.cli", "render", str(out), "--video-size", "96x54"]
+    r = subprocess.run([*cli, "--video-fps", "2"], env=env, capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    assert "video: 7 frames, 96x54 at 2 fps, TinyRenderer in 1 process" in r.stdout
+    assert frames_of(out / "video.mp4").shape == (7, 54, 96, 3)
 
 
 @pytest.mark.parametrize(
