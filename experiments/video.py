@@ -296,7 +296,7 @@ class Written:
             f"video: {self.frames} frames, {w}x{h} at {opts.fps:g} fps"
             + (f" ({opts.speed:g}x)" if opts.speed != 1 else "")
             + f", {NAMES.get(self.renderer, '-')} "
-            f"in {self.workers} process{'es' if self.workers > 1 else ''}, {self.wall_s:.1f} s "
+            f"renderer in {self.workers} process{'es' if self.workers > 1 else ''}, {self.wall_s:.1f} s "
             f"-> {', '.join(map(str, self.paths))}"
         )
 

@@ -38,8 +38,8 @@ from .model import N_JOINTS, HexapodParams
 
 #: the renderers: ``auto`` tries EGL, then falls back to the TinyRenderer
 RENDERERS = ("auto", "egl", "tiny")
-#: the renderers by what they are called in the output
-NAMES = {"egl": "EGL renderer (OpenGL)", "tiny": "TinyRenderer"}
+#: the renderers as the output names them ("... renderer"): pybullet's EGL plugin, its TinyRenderer
+NAMES = {"egl": "EGL (OpenGL)", "tiny": "Tiny (software)"}
 
 #: a pose vector: base position (m), base orientation quaternion (x, y, z, w), joint angles (rad,
 #: command order), then per predator its position and quaternion

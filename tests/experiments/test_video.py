@@ -52,7 +52,8 @@ def test_run_video_reads_back(run_dir):
     assert len({f.tobytes() for f in frames}) == FRAMES
     # the output says which renderer drew the frames, and where they went
     assert re.search(
-        rf"video: {FRAMES} frames, {W}x{H} at {FPS} fps, (EGL renderer \(OpenGL\)|TinyRenderer) in ", printed
+        rf"video: {FRAMES} frames, {W}x{H} at {FPS} fps, (EGL \(OpenGL\)|Tiny \(software\)) renderer in ",
+        printed,
     )
     assert str(out / "video.mp4") in printed and str(out / "video.gif") in printed
 
@@ -116,7 +117,7 @@ def test_without_egl_the_tinyrenderer_draws_and_the_output_says_so(run_dir, tmp_
     cli = [sys.executable, "-m", "cpgflow.runtime.cli", "render", str(out), "--video-size", "96x54"]
     r = subprocess.run([*cli, "--video-fps", "2"], env=env, capture_output=True, text=True, timeout=300)
     assert r.returncode == 0, r.stderr
-    assert "video: 7 frames, 96x54 at 2 fps, TinyRenderer in 1 process" in r.stdout
+    assert "video: 7 frames, 96x54 at 2 fps, Tiny (software) renderer in 1 process" in r.stdout
     assert frames_of(out / "video.mp4").shape == (7, 54, 96, 3)
 
 
