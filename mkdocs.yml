@@ -34,6 +34,7 @@ nav:
   - Getting started: site/getting-started.md
   - Notebooks: site/notebooks.md
   - Graph files: site/graph-format.md
+  - Command line: site/cli.md
   - Block library: site/blocks.md
   - Your own blocks and plug-ins: site/extending.md
   - The AMOS-WD06 controller: controller.md

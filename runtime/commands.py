@@ -209,14 +209,24 @@ def main_job() -> Command | None:
 def _args_run(p: argparse.ArgumentParser) -> None:
     job = main_job()
     p.add_argument("graph", nargs="?", help="graph file" + (f"; without one: {job.help}" if job else ""))
-    p.add_argument("--ticks", type=non_negative_int, help=f"ticks to run (default {DEFAULT_TICKS})")
-    p.add_argument("--record", help="save the probed ports to this .npz (written while the run goes)")
+    p.add_argument(
+        "--ticks", type=non_negative_int, metavar="N", help=f"ticks to run (default {DEFAULT_TICKS})"
+    )
+    p.add_argument(
+        "--record", metavar="FILE.npz", help="save the probed ports to this .npz (written while the run goes)"
+    )
     p.add_argument(
         "--probe", action="append", default=[], metavar="BLOCK.PORT", help="record this port too (repeatable)"
     )
-    p.add_argument("--input", help=".npz with one array per graph input, shape (ticks, [batch,] ...)")
-    p.add_argument("--batch", type=positive_int, help="independent instances to run at once (default 1)")
-    p.add_argument("--seed", type=seed, default=0, help="random seed, 0 to 4294967295 (default 0)")
+    p.add_argument(
+        "--input", metavar="FILE.npz", help=".npz with one array per graph input, shape (ticks, [batch,] ...)"
+    )
+    p.add_argument(
+        "--batch", type=positive_int, metavar="N", help="independent instances to run at once (default 1)"
+    )
+    p.add_argument(
+        "--seed", type=seed, default=0, metavar="N", help="random seed, 0 to 4294967295 (default 0)"
+    )
     p.add_argument(
         "--nonfinite",
         choices=("raise", "warn", "ignore"),
