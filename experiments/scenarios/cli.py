@@ -24,7 +24,7 @@ def add_arguments(sp: argparse.ArgumentParser) -> None:
         "--out",
         type=Path,
         default=Path("runs") / "scenarios",
-        help="folder for NAME.png, NAME.json (and NAME.npz) (default runs/scenarios)",
+        help="folder for NAME.png, NAME.json (and NAME.npz, NAME.mp4, NAME.gif) (default runs/scenarios)",
     )
     sp.add_argument(
         "--set",
@@ -40,6 +40,9 @@ def add_arguments(sp: argparse.ArgumentParser) -> None:
     )
     sp.add_argument("--gui", action="store_true", help="show the pybullet window")
     sp.add_argument("--quiet", "-q", action="store_true", help="no progress bar")
+    from ..video import add_video_options
+
+    add_video_options(sp)  # NAME.mp4 (and NAME.gif), drawn after the run from its poses
 
 
 def main(args: argparse.Namespace) -> int:
@@ -56,6 +59,7 @@ def main(args: argparse.Namespace) -> int:
     from ..closed_loop import GRAPH, param_value
     from ..closed_loop.paths import WORLD
     from ..provenance import record
+    from ..video import video_request, write_video
 
     if args.name not in SCENARIOS:
         close = difflib.get_close_matches(args.name, list(SCENARIOS), n=1)
@@ -65,6 +69,7 @@ def main(args: argparse.Namespace) -> int:
     # a bad --set is the command line's error, before any physics
     checked = apply_sets(Graph.load(GRAPH).set_param(WORLD, SCENARIOS[args.name].world), sets)
     writable_folder("--out", args.out)  # before the run: a bad --out fails at once
+    video = video_request(args)  # a bad --video-* too
     stem = f"{args.name}" if args.seed == 0 else f"{args.name}_seed{args.seed}"
     npz = args.out / f"{stem}.npz" if args.recording else None
     with StopOnSignal() as stop:
@@ -83,5 +88,11 @@ def main(args: argparse.Namespace) -> int:
     v["provenance"] = record(f"scenario {args.name}", args, sets, checked, world, args.out / f"{stem}.graph")
     write_atomic(args.out / f"{stem}.json", json.dumps(v, indent=2) + "\n")
     plot_run(run, args.out / f"{stem}.png", v)
+    if video is not None:  # drawn from the poses after the run; stderr: stdout is the verdict
+        gif = args.out / f"{stem}.gif" if video.gif else None
+        written = write_video(
+            run.poses, args.out / f"{stem}.mp4", video, run.p, run.dt, gif, progress=not args.quiet
+        )
+        print(written.line(video), file=sys.stderr)
     print(json.dumps({k: v[k] for k in ("scenario", "passed", "measured", "seed")}))
     return 0 if v["passed"] else 1

@@ -108,6 +108,8 @@ class Run:
     #: the 18 commands the upside-down reflex holds (its posture parameter, for every leg)
     posture: np.ndarray | None = None
     wall_s: float = 0.0
+    #: the robot's pose every tick (robots/render.py's Poses): what ``--video`` draws
+    poses: Any = None
 
     @property
     def dt(self) -> float:

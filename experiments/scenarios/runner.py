@@ -46,6 +46,9 @@ def run_scenario(
     with g.build(seed=seed, probes=paths.EXTRA_PROBES) as sim, writer as sink:
         start = time.perf_counter()
         robot = sim.resource(paths.ROBOT)[0]
+        from cpgflow.robots.render import PoseLog
+
+        log = PoseLog(robot)  # a robot observer: the pose after every tick, for --video
         watch = ObstacleWatch(robot) if sc.watch_obstacles else None
         ticks = ticks_for(sim.dt, sc.seconds)
         cuts = sorted({min(ticks, ticks_for(sim.dt, e.time)) for e in sc.events} | {ticks})
@@ -59,7 +62,9 @@ def run_scenario(
                 if sim.stopped:
                     break
     rec = Recording.concat(parts)
-    run = Run(sc, seed, rec, world_of(g), posture=posture, wall_s=time.perf_counter() - start)
+    run = Run(
+        sc, seed, rec, world_of(g), posture=posture, wall_s=time.perf_counter() - start, poses=log.poses()
+    )
     if watch is not None:
         run.touching, run.clearance = np.array(watch.touching), np.array(watch.clearance)
     return run
