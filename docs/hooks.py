@@ -66,16 +66,7 @@ def on_config(config):
     """Point mkdocstrings at the folder that holds cpgflow's sources as ``cpgflow/``."""
     python = config.plugins["mkdocstrings"].config.handlers.setdefault("python", {})
     python["paths"] = [_package_parent()]
-    config.mdx_configs.setdefault("toc", {})["slugify"] = _slugify
     return config
-
-
-def _slugify(value: str, separator: str) -> str:
-    """A heading's anchor with underscores as hyphens: docs/results.md (written by ``cpgflow
-    experiment results``) links its scenario ``level_floor`` as ``#level-floor``."""
-    from markdown.extensions.toc import slugify
-
-    return slugify(value.replace("_", "-"), separator)
 
 
 def _package_parent() -> str:

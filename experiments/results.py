@@ -5,8 +5,10 @@
 It runs every Table 1 scenario (``cpgflow scenario``) for each seed, the parcours (``cpgflow
 experiment parcours``), and every experiment registered with ``results=True`` (with its default
 options; each writes a ``summary.md`` into its folder), and writes ``results.md`` with a verdict
-table, one section per scenario with its figure and checks, and the sections of the other
-experiments. Figures go to ``results/`` next to the page.
+table, one section per scenario with its figure and checks, the GIFs of :data:`GIFS` that are in
+the page's folder (``cpgflow render`` draws them; this command does not), and the sections of the
+other experiments. Figures go to ``results/`` next to the page. A scenario's link in the table is
+``#NAME``, its heading's anchor on GitHub and on the docs site alike.
 """
 
 from __future__ import annotations
@@ -24,6 +26,23 @@ from .parallel import run_parallel
 from .registry import REGISTRY, experiment
 
 FIGURES = "results"
+#: the GIFs the page shows if they are in its folder (drawn by ``cpgflow render``, not by this
+#: command): file, what it shows, the commands that draw it
+GIFS = (
+    (
+        "parcours.gif",
+        "The main job (`cpgflow run`) in the parcours, to the lamp, at 40x",
+        "cpgflow run --out runs/main && cpgflow render runs/main --gif --video-size 320x180 "
+        "--video-fps 8 --video-speed 40 --end 480",
+    ),
+    (
+        "untrapping.gif",
+        "Self-untrapping in the world `trap`: chaos frees the caught right front leg (3–13 s, real speed)",
+        "cpgflow run --world trap --seconds 25 --set controller.pre.losing_contact.threshold=1.7 "
+        "--set controller.pre.losing_contact.release=1.5 --out runs/trap && cpgflow render runs/trap "
+        "--gif --video-size 320x180 --video-fps 8 --start 3 --end 13",
+    ),
+)
 
 
 def _args(p: argparse.ArgumentParser) -> None:
@@ -88,11 +107,7 @@ def scenarios_section(verdicts: dict[tuple[str, int], dict], names: list[str], s
         sc = SCENARIOS[n]
         cells = ["passed" if verdicts[(n, s)]["passed"] else "**FAILED**" for s in seeds]
         wall = sum(verdicts[(n, s)]["wall_s"] for s in seeds) / len(seeds)
-        lines.append(
-            f"| [`{n}`](#{n.replace('_', '-')}) | {sc.row} | {sc.expect} | "
-            + " | ".join(cells)
-            + f" | {wall:.1f} |"
-        )
+        lines.append(f"| [`{n}`](#{n}) | {sc.row} | {sc.expect} | " + " | ".join(cells) + f" | {wall:.1f} |")
     for n in names:
         sc = SCENARIOS[n]
         v0 = verdicts[(n, seeds[0])]
@@ -147,6 +162,23 @@ def parcours_section(result: dict[str, Any], seconds: float) -> str:
     )
 
 
+def videos_section(out: Path) -> str:
+    """The GIFs of :data:`GIFS` that are in ``out``, each with the commands that draw it ("" if none)."""
+    shown = [(name, what, command) for name, what, command in GIFS if (out / name).is_file()]
+    if not shown:
+        return ""
+    lines = [
+        "## Watching the robot",
+        "",
+        "Drawn after a run from the robot's pose at every tick (`cpgflow run --video`, `cpgflow scenario "
+        "NAME --video`, `cpgflow render RUN_DIR`), headless, with the simulated time and the period p in "
+        "each frame.",
+    ]
+    for name, what, command in shown:
+        lines += ["", f"{what}:", "", f"![{name.removesuffix('.gif')}]({name})", "", f"    {command}"]
+    return "\n".join(lines) + "\n"
+
+
 def other_sections(fig_dir: Path, out: Path, quiet: bool) -> str:
     """Run every experiment registered with ``results=True`` into ``fig_dir/NAME`` and collect the
     ``summary.md`` each writes, its image paths made relative to the page."""
@@ -192,6 +224,8 @@ def results(args: argparse.Namespace) -> int:
         sections.append(
             parcours_section(write_parcours(fig_dir / "parcours", rec, world, args.seeds[0]), SECONDS)
         )
+    if videos := videos_section(out):
+        sections.append(videos)
     if not args.no_others:
         sections.append(other_sections(fig_dir, out, args.quiet))
     failed = [f"{n} (seed {s})" for (n, s), v in verdicts.items() if not v["passed"]]
