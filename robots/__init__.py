@@ -15,7 +15,11 @@ Dependencies point one way, from the numbers to the simulation (pybullet-free mo
   obstacle contact, observers), saving and restoring its whole state;
 - ``block`` *: the robot as a graph block (``cpgflow.robots.block:AMOSWD06``), its worlds the
   simulator's resource (pybullet is imported when a simulator is built);
-- ``actuators`` *: the controller's motor commands onto the robot's joint targets.
+- ``actuators`` *: the controller's motor commands onto the robot's joint targets;
+- ``camera`` *: where a picture of the robot is taken from (the following camera);
+- ``render``: pictures of the robot, headless, in a pybullet client of their own: a pose per tick
+  recorded while a run goes (``PoseLog``), drawn afterwards by the EGL renderer or the
+  TinyRenderer (``Renderer``), for the videos of ``cpgflow run --video`` and ``cpgflow render``.
 
 Nothing is imported here, so ``import cpgflow.robots`` does not load pybullet.
 """
