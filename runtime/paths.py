@@ -48,7 +48,8 @@ def _for(exc: GraphError, purpose: str) -> GraphError:
 
 
 def _walk(graph: Graph, names: list[str], ref: str) -> tuple[Graph, Node, Location | None]:
-    """The node at ``names`` through subgraphs, with the graph holding it."""
+    """The node at ``names`` through subgraphs, with the graph holding it. (A hint names the
+    closest match only: ``close[0]`` is the best whatever ``get_close_matches``' ``n``.)"""
     g, where = graph, graph.pos.at(("blocks",), key=True) if graph.pos else None
     node = None
     for i, name in enumerate(names):
@@ -61,7 +62,7 @@ def _walk(graph: Graph, names: list[str], ref: str) -> tuple[Graph, Node, Locati
             where = node.where("graph")
             g = node.subgraph
         if name not in g.nodes:
-            close = difflib.get_close_matches(name, list(g.nodes), n=1)
+            close = difflib.get_close_matches(name, list(g.nodes))
             hint = f" — did you mean '{close[0]}'?" if close else f" (blocks: {', '.join(g.nodes)})"
             raise GraphError(
                 f"'{ref}': graph '{g.label}' has no block '{name}'{hint}",
@@ -89,7 +90,7 @@ def port_path(graph: Graph, ref: str) -> Node:
         except CpgflowError:
             outs = [p.name for p in cls.outputs]
     if port not in outs:
-        close = difflib.get_close_matches(port, outs, n=1)
+        close = difflib.get_close_matches(port, outs)
         hint = f" — did you mean '{close[0]}'?" if close else f" (outputs: {', '.join(outs) or 'none'})"
         raise GraphError(f"'{ref}': block '{head}' has no output '{port}'{hint}", node.where())
     return node
@@ -107,7 +108,7 @@ def param_path(graph: Graph, ref: str) -> Node:
         )
     fields = list(node.block_class().Params.model_fields)
     if param not in fields:
-        close = difflib.get_close_matches(param, fields, n=1)
+        close = difflib.get_close_matches(param, fields)
         hint = f" — did you mean '{close[0]}'?" if close else f" (parameters: {', '.join(fields) or 'none'})"
         raise GraphError(
             f"'{ref}': {node.type} block '{head}' has no parameter '{param}'{hint}", node.where()
