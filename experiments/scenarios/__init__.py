@@ -12,7 +12,9 @@ noise (every threshold has the measured margin next to it in ``docs/results.md``
 
 prints the verdict as JSON, ``{"scenario": ..., "passed": ..., "measured": {...}, ...}``, and
 writes ``NAME.png`` (top view coloured by behaviour, the period and the detector flags over
-time, the footfall) and ``NAME.json`` into ``--out``.
+time, the footfall) and ``NAME.json`` into ``--out``; with ``--video`` (and ``--gif``) also
+``NAME.mp4`` (``NAME.gif``), drawn after the run from the poses :class:`Run` keeps
+(experiments/video.py), its line on stderr.
 
 The behaviour shown at each tick is read from the recording, not from the world
 (:func:`behaviours`): the period the selector chose plus the detector flags behind it, the
