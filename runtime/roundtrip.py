@@ -111,9 +111,9 @@ def _yaml(text: str) -> YAML:
         _, indent, offset = load_yaml_guess_indent(text)
     except YAMLError:  # pragma: no cover - the text loaded once already
         indent, offset = None, None
+    # ruamel guesses the column of a block sequence's items: its ``sequence`` indent, dash included
     indent = indent or 2
-    offset = offset or 0
-    rt.indent(mapping=indent, sequence=indent + offset, offset=offset)
+    rt.indent(mapping=indent, sequence=indent, offset=offset or 0)
     rt.representer.add_representer(float, _float)
     rt.representer.add_representer(str, _str)
     return rt
