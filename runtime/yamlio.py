@@ -150,7 +150,6 @@ class _Builder:
         self.nodes = 0
         self.alias_nodes = 0
         self.alias: _Alias | None = None  # the outermost alias being expanded
-        self.active: set[int] = set()  # ids of the collections being built (a cycle is a recursive alias)
         self.sizes: dict[int, int] = {}  # id of a collection -> the values it expands to
         self.sizing: set[int] = set()
 
@@ -178,18 +177,13 @@ class _Builder:
             return self._scalar(node)
         if node.tag not in _PLAIN_TAGS[type(node)]:
             raise GraphError(f"unsupported YAML tag '{node.tag}'", self.where(node))
-        self.active.add(id(node))
-        try:
-            if isinstance(node, yaml.SequenceNode):
-                return [self.build(v, path + (i,)) for i, v in enumerate(node.value)]
-            assert isinstance(node, yaml.MappingNode)
-            return self._mapping(node, path)
-        finally:
-            self.active.discard(id(node))
+        if isinstance(node, yaml.SequenceNode):
+            return [self.build(v, path + (i,)) for i, v in enumerate(node.value)]
+        assert isinstance(node, yaml.MappingNode)
+        return self._mapping(node, path)
 
     def _alias(self, node: _Alias, path: tuple) -> Any:
-        if id(node.value) in self.active:
-            raise GraphError(f"recursive alias '*{node.name}': it refers to itself", self.where(node))
+        # a recursive alias never gets here: check_aliases refused it (and the depth limit would)
         outer = self.alias
         self.alias = outer or node
         try:
