@@ -209,3 +209,23 @@ def test_a_missing_block_in_a_loaded_subgraph_of_a_graph_built_in_code_is_locate
     with pytest.raises(GraphError) as err:
         port_path(g, "pair.q.y")
     assert str(err.value) == f"{sub}: 'pair.q.y': graph 'sum_pair' has no block 'q' (blocks: add)"
+
+
+def test_a_param_path_to_a_missing_block_names_the_path(top):
+    g, d = top
+    assert error(param_path, g, "zzz.k") == (
+        f"{d}/top.yaml:2:1",
+        "'zzz.k': graph 'top' has no block 'zzz' (blocks: one, pair, psn, cat)",
+    )
+
+
+def test_a_param_path_to_a_subgraph_lists_all_its_blocks():
+    g = Graph()
+    g.add_subgraph("loop", GRAPHS / "valid" / "loop.yaml")
+    with pytest.raises(GraphError) as err:
+        param_path(g, "loop.x")
+    assert (err.value.where, err.value.message) == (
+        None,
+        "'loop.x': 'loop' is a subgraph; name a parameter of one of its blocks"
+        " (drive, sum, neuron, delay, gain)",
+    )
