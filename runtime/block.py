@@ -164,7 +164,7 @@ NONFINITE = "nonfinite"
 def size_text(shape: tuple[int, ...] | list[int], itemsize: int = 8) -> str:
     """'10,000,000,000 elements (74.5 GiB as float64)'."""
     n = math.prod(shape)
-    size, unit = float(n * itemsize), "B"
+    size = float(n * itemsize)
     for unit in ("B", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB"):
         if size < 1024 or unit == "EiB":
             break

@@ -215,7 +215,7 @@ class Graph:
         elif graph.source is not None:
             file = str(graph.source)
         self.nodes[name] = Node(
-            name, None, dict(params or {}), dict(inputs or {}), None, graph=graph, graph_file=file
+            name, params=dict(params or {}), inputs=dict(inputs or {}), graph=graph, graph_file=file
         )
         return self
 
