@@ -98,3 +98,84 @@ def test_a_variant_cannot_drop_the_probes_of_its_base():
     with pytest.raises(CannotKeepComments) as err:
         variant_edit(lambda d: d.__setitem__("probes", []))
     assert str(err.value) == "a variant cannot remove or reorder the probes of its base"
+
+
+# a variant with its own name, block and probe; its base gives dt, an input, an output, block a and probe a.y
+V = (
+    "extends: base.yaml  # the base\nname: v\nblocks:\n  b: {type: Gain, params: {k: 2.0}}  # mine\n"
+    "probes: [b.y]\n"
+)
+VM = {
+    "name": "v",
+    "dt": 0.01,
+    "inputs": {"u": None},
+    "outputs": {"y": "a.y"},
+    "blocks": {"a": {"type": "Constant"}, "b": {"type": "Gain", "params": {"k": 2.0}}},
+    "probes": ["a.y", "b.y"],
+}
+HEAD = "extends: base.yaml  # the base\nname: v\n"
+B = "  b: {type: Gain, params: {k: 2.0}}  # mine\n"
+
+
+def v_edit(edit: Callable[[dict[str, Any]], None], extends: str | None = None) -> str:
+    origin = Origin(V, VM, extends="base.yaml", base_blocks=frozenset({"a"}), base_probes=("a.y",))
+    new = copy.deepcopy(VM)
+    edit(new)
+    return edited_text(origin, new, extends)
+
+
+def put(*path: str, value: Any) -> Callable[[dict[str, Any]], None]:
+    def edit(d: dict[str, Any]) -> None:
+        for key in path[:-1]:
+            d = d[key]
+        d[path[-1]] = value
+
+    return edit
+
+
+@pytest.mark.parametrize(
+    "edit, expected",
+    [
+        (put("dt", value=0.02), HEAD + "dt: 0.02\nblocks:\n" + B + "probes: [b.y]\n"),
+        (
+            put("name", value="w"),
+            "extends: base.yaml  # the base\nname: w\nblocks:\n" + B + "probes: [b.y]\n",
+        ),
+        (put("outputs", "z", value="b.y"), HEAD + "outputs:\n  z: b.y\nblocks:\n" + B + "probes: [b.y]\n"),
+        (lambda d: d["blocks"].pop("a"), HEAD + "remove: [a]\nblocks:\n" + B + "probes: [b.y]\n"),
+        (lambda d: d["blocks"].pop("b"), HEAD + "blocks: {}\nprobes: [b.y]\n"),
+        (
+            put("blocks", "b", "params", "k", value=3.0),
+            HEAD + "blocks:\n  b: {type: Gain, params: {k: 3.0}}  # mine\nprobes: [b.y]\n",
+        ),
+        (
+            put("blocks", "a", "params", value={"value": 1.0}),
+            HEAD + "blocks:\n  a: {type: Constant, params: {value: 1.0}}\n" + B + "probes: [b.y]\n",
+        ),
+        (put("probes", value=["a.y"]), HEAD + "blocks:\n" + B),
+        (put("probes", value=["a.y", "b.y", "a.y"]), HEAD + "blocks:\n" + B + "probes: [b.y, a.y]\n"),
+        (put("probes", value=["a.y", "b.x"]), HEAD + "blocks:\n" + B + "probes: [b.x]\n"),
+    ],
+)
+def test_an_edit_of_a_variant_is_written_into_the_variant(edit, expected):
+    assert v_edit(edit) == expected
+
+
+def test_a_moved_variant_names_its_base_anew_and_an_unmoved_one_is_unchanged():
+    assert v_edit(lambda d: None, "../base.yaml") == V.replace("base.yaml  #", "../base.yaml #")
+    assert v_edit(lambda d: None, "base.yaml") == V
+
+
+@pytest.mark.parametrize(
+    "edit, expected",
+    [
+        (lambda d: d.pop("name"), "a variant cannot remove the 'name' of its base"),
+        (lambda d: d["inputs"].pop("u"), "a variant cannot remove input 'u' of its base"),
+        (lambda d: d["outputs"].pop("y"), "a variant cannot remove output 'y' of its base"),
+        (put("probes", value=["b.y", "a.y"]), "a variant cannot remove or reorder the probes of its base"),
+    ],
+)
+def test_what_a_variant_cannot_say_is_refused(edit, expected):
+    with pytest.raises(CannotKeepComments) as err:
+        v_edit(edit)
+    assert str(err.value) == expected
