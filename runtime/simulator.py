@@ -549,9 +549,9 @@ class Simulator:
                 if k is not None:
                     src = self.probe_sources[self._plan.probe_keys[i]]
                     inst, v, idx = first_bad(rows[k], batched, self.batch)
-                    return Hit(
-                        "output", src.name or None, src.port or src.name, None, self.t + k, inst, v, idx
-                    ), n
+                    if src.kind == "input":  # its array was changed during the run (by stop())
+                        return Hit("input", None, src.name, None, self.t + k, inst, v, idx), n
+                    return Hit("output", src.name, src.port, None, self.t + k, inst, v, idx), n
             raise RunError(
                 f"a non-finite value appeared in ticks {self.t}..{self.t + n - 1}, "
                 f"and the replay did not find it"

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from pydantic import BaseModel
 
-from cpgflow.runtime import Block, Graph, NonFiniteError, Out, RunError, State
+from cpgflow.runtime import Block, Graph, In, NonFiniteError, Out, RunError, State
 from cpgflow.runtime import simulator as simulator_module
 from cpgflow.runtime.simulator import MemoryLimitError
 
@@ -222,3 +222,99 @@ def test_a_negative_limit_prints_its_thousands(monkeypatch):
     monkeypatch.setattr(simulator_module, "MEMORY_LIMIT", -12_345)
     with pytest.raises(MemoryLimitError, match=r"memory limit of -12,345 bytes \("):
         one_state().build()
+
+
+# ----- the replay of a chunk: inputs, held outputs of a slow block, a resource ----------------
+class Pole(Block):
+    """y = u, except NaN where u equals ``at``."""
+
+    class Params(BaseModel):
+        at: float = 14.0
+
+    inputs = (In("u"),)
+    outputs = (Out("y"),)
+
+    def output(self, u):
+        return self.m.where(u == self.at, math.nan, u)
+
+
+class Tally:
+    """A resource: a sum of what it is given."""
+
+    def __init__(self):
+        self.x = 0.0
+
+    def step(self, u):
+        self.x = self.x + u
+        return self.x
+
+    def snapshot(self):
+        return self.x
+
+    def restore(self, snap):
+        self.x = snap
+
+    def close(self):
+        pass
+
+
+class Summer(Block):
+    """A block with a resource: its state x is the sum of its inputs so far, kept by a Tally."""
+
+    inputs = (In("u"),)
+    outputs = (Out("x", state="x"),)
+    states = (State("x"),)
+
+    def tick_seconds(self):
+        return 0.25
+
+    def open_resource(self):
+        return Tally()
+
+    def initial_state(self, resource):
+        return {"x": np.full((self.batch,), resource.x)}
+
+    def update(self, u, resource):
+        return resource.step(u)
+
+
+def test_a_replayed_chunk_reads_its_inputs_held_outputs_and_resource(mode):
+    # instance i reads x = t + 2i; the slow gain (rate 2) holds x of the even ticks: s(t) =
+    # t - t % 2 + 2i, which is 14 first at tick 14 - 2i (tick 14 single, tick 10 for instance 2)
+    b = BATCH[mode]
+    g = Graph("replay")
+    g.add_input("x")
+    g.add("slow", "Gain", {"k": 1.0}, inputs={"u": "inputs.x"}, rate=2)
+    g.add("pole", Pole, {"at": 14.0}, inputs={"u": "slow.y"})
+    g.add("sum", Summer, inputs={"u": "slow.y"})
+    g.probe("pole.y").probe("sum.x")
+    x = np.arange(40.0)[:, None] + 2.0 * np.arange(b)
+    sim = g.build(mode=mode, batch=b)
+    with pytest.raises(NonFiniteError) as info:
+        sim.run(40, inputs={"x": x}, chunk=5)
+    tick = 14 - 2 * (b - 1)
+    assert str(info.value).startswith(
+        f"non-finite value: block 'pole' (Pole) output 'y' is nan at tick {tick} ({tick * 0.25:.3f} s), "
+        f"instance {b - 1}: the first in this run"
+    )
+    # s(t) of instance 0 is 0 0 2 2 4 4 ..; the sum's state is the sum of s before tick t
+    s = [0, 0, 2, 2, 4, 4, 6, 6, 8, 8, 10, 10, 12, 12, 14]
+    sums = [0, 0, 0, 2, 4, 8, 12, 18, 24, 32, 40, 50, 60, 72, 84]
+    assert sim.t == tick + 1 and sim.partial.ticks == tick + 1
+    assert sim.partial["sum.x"][:, 0].tolist() == sums[: tick + 1]
+    assert sim.partial["pole.y"][:tick, 0].tolist() == s[:tick]
+    # the world ran the updates of the ticks 0..tick, once each (the replay restored it first)
+    assert np.asarray(sim.resource("sum").x).reshape(-1)[0] == sums[tick] + s[tick]
+
+
+def test_an_unrecorded_run_whose_replay_finds_nothing_says_so(mode):
+    Flaky.calls.clear()
+    g = Graph("flaky")
+    g.add("f", Flaky, {"at": 6})
+    g.add("sum", "Sum", {"n": 2}, inputs={"in0": "f.y", "in1": "delay.y"})
+    g.add("delay", "UnitDelay", inputs={"u": "sum.y"})  # keeps the NaN of the first run
+    g.probe("delay.y")
+    sim = g.build(mode=mode, batch=BATCH[mode])
+    with pytest.raises(RunError) as info:
+        sim.run(20, chunk=5, record=False)
+    assert str(info.value) == "a non-finite value appeared in ticks 5..9, and the replay did not find it"
