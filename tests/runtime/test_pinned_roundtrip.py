@@ -179,3 +179,43 @@ def test_what_a_variant_cannot_say_is_refused(edit, expected):
     with pytest.raises(CannotKeepComments) as err:
         v_edit(edit)
     assert str(err.value) == expected
+
+
+# ----- values as cpgflow's loader reads them back ---------------------------------------------------
+@pytest.mark.parametrize(
+    "value, written",
+    [
+        (float("nan"), ".nan"),
+        (float("inf"), ".inf"),
+        (float("-inf"), "-.inf"),
+        (1e-300, "1.0e-300"),  # YAML 1.1 reads 1e-300 as a string
+        (1e20, "1.0e+20"),
+        (0.1, "0.1"),
+        (1.0, "1.0"),  # not 1: the type changed
+        (True, "true"),
+        ("on", '"on"'),  # YAML 1.1 booleans, numbers and times are quoted
+        ("1_000", '"1_000"'),
+        ("12:30", '"12:30"'),
+        ("null", '"null"'),
+        ("", '""'),
+        ("hello", "hello"),
+        ([1, 2], "[1, 2]"),
+        ({"p": 1}, "{p: 1}"),
+    ],
+)
+def test_a_new_value_is_written_so_that_it_reads_back_the_same(value, written):
+    text = "a: 1  # one\nb: x\n"
+    out = edited(text, lambda d: d.__setitem__("a", value))
+    assert out == f"a: {written} # one\nb: x\n"
+    back = yaml.safe_load(out)["a"]
+    assert type(back) is type(value) and (back == value or value != value)
+
+
+def test_a_multiline_string_is_a_literal_block():
+    out = edited("a: 1\nb: x\n", lambda d: d.__setitem__("a", "l1\nl2"))
+    assert out == "a: |-\n  l1\n  l2\nb: x\n"
+
+
+@pytest.mark.parametrize("value, written", [([1.0, 2], "[1.0, 2]"), ([True, 2], "[true, 2]")])
+def test_an_item_that_only_changes_its_type_is_written(value, written):
+    assert edited("l: [1, 2]\n", lambda d: d.__setitem__("l", value)) == f"l: {written}\n"
