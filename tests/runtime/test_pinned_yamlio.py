@@ -52,3 +52,61 @@ def test_closing_brackets_before_any_open_one_do_not_lower_the_depth():
 def test_brackets_inside_quotes_count_too():
     text = 'a: "' + "[" * 17 + '"\nb: [' + BAD + "]\n"
     assert message(text) == "f.yaml:2:11: invalid YAML: did not find expected ',' or ']'"
+
+
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        ("a: {[1]: 2}\n", "f.yaml:1:5: a mapping key must be a name or a number, not a mapping or a list"),
+        ("a:\n  ~: 1\n", "f.yaml:2:3: a mapping key is empty (null): give it a name"),
+        ("a: {yes: 1}\n", "f.yaml:1:5: key 'yes' reads as the boolean True in YAML; quote it ('yes')"),
+        (
+            "a: {2020-01-01: 1}\n",
+            "f.yaml:1:5: a mapping key must be a name or a number, got the date '2020-01-01' (quote it)",
+        ),
+        ("a: 1\nb: 2\na: 3\n", "f.yaml:3:1: duplicate key 'a' (first defined at line 1)"),
+        ("a: 2020-13-01\n", "f.yaml:1:4: cannot read the value '2020-13-01': month must be in 1..12"),
+        (
+            "a: " + "9" * 5000 + "\n",
+            "f.yaml:1:4: cannot read the value '" + "9" * 37 + "...': a number of 5,000 digits is too long",
+        ),
+        (
+            "x: &a {k: 1}\ny: {<<: [*a, 3]}\n",
+            "f.yaml:2:14: a merge key '<<' takes a mapping or a list of mappings (such as *name)",
+        ),
+        (
+            "x: &a {k: 1}\ny: {<<: 3}\n",
+            "f.yaml:2:9: a merge key '<<' takes a mapping or a list of mappings (such as *name)",
+        ),
+        (
+            "a:\n\tb: 1\n",
+            "f.yaml:2:1: invalid YAML: found character '\\t' that cannot start any token"
+            " (a tab: YAML indents with spaces)",
+        ),
+        ("a: {b: 1\n", "f.yaml:2:1: invalid YAML: expected ',' or '}', but got '<stream end>'"),
+        ("a: b: c\n", "f.yaml:1:5: invalid YAML: mapping values are not allowed here"),
+        (
+            'a: "\\uZZZZ"\n',
+            "f.yaml:1:7: invalid YAML: expected escape sequence of 4 hexadecimal numbers, but found 'Z'",
+        ),
+    ],
+)
+def test_a_document_that_is_no_graph_data_is_a_located_error(text, expected):
+    assert message(text) == expected
+
+
+@pytest.mark.parametrize(
+    "text, data",
+    [
+        ("a: &k x\n*k : 1\n", {"a": "x", "x": 1}),  # an aliased key
+        ("a: {true: 1, 2: 2, 1.5: 3, b: 4}\n", {"a": {True: 1, 2: 2, 1.5: 3, "b": 4}}),
+        ("a: [1,\n\t2]\n", {"a": [1, 2]}),  # a tab inside flow brackets is whitespace
+        ("a: !!set {x}\nb: !!omap [x: 1]\n", {"a": {"x": None}, "b": [{"x": 1}]}),
+        ("\ufeffa: 1\n", {"a": 1}),
+        ("- a\n- b\n", ["a", "b"]),
+        ("# only a comment\n", None),
+        ("", None),
+    ],
+)
+def test_what_loads(text, data):
+    assert load_yaml(text, "f.yaml")[0] == data
