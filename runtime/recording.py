@@ -212,7 +212,7 @@ class RecordingWriter:
         self._last_flush = time.monotonic()
         if not self._buffer:
             return
-        rec = Recording.concat(self._buffer) if len(self._buffer) > 1 else self._buffer[0]
+        rec = Recording.concat(self._buffer)
         target = self.folder / _CHUNK.format(self._chunks)
         try:
             write_atomic(target, rec.to_bytes())
@@ -236,8 +236,8 @@ class RecordingWriter:
             return self.path
         self.flush()
         parts = [Recording._load_file(c) for c in sorted(self.folder.glob("chunk-*.npz"))]
-        if parts:
-            rec = Recording.concat(parts) if any(p.ticks for p in parts) else parts[0]
+        if parts:  # each holds ticks: a flush writes none of a buffer of no ticks
+            rec = Recording.concat(parts)
         else:
             rec = self._template if self._template is not None else Recording(np.zeros(0, np.int64), {})
         try:
