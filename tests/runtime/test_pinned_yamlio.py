@@ -5,8 +5,9 @@ from __future__ import annotations
 
 import pytest
 
-from cpgflow.runtime.errors import GraphError
-from cpgflow.runtime.yamlio import load_yaml
+from cpgflow.runtime import yamlio
+from cpgflow.runtime.errors import GraphError, Location
+from cpgflow.runtime.yamlio import check_text, decode, load_yaml, load_yaml_file, read_text
 
 BAD = "1 : 2 }"  # a '}' where a ']' is expected
 
@@ -110,3 +111,123 @@ def test_a_document_that_is_no_graph_data_is_a_located_error(text, expected):
 )
 def test_what_loads(text, data):
     assert load_yaml(text, "f.yaml")[0] == data
+
+
+# ----- bytes to text -------------------------------------------------------------------------------
+NOT_UTF8 = "cannot be decoded (Latin-1 or another encoding? save the file as UTF-8)"
+
+
+@pytest.mark.parametrize(
+    "data, where, expected",
+    [
+        (b"\x00\x00\xfe\xffx", "f.yaml:1:1", "the file is UTF-32 text: save it as UTF-8"),
+        (b"\xff\xfe\x00\x00x", "f.yaml:1:1", "the file is UTF-32 text: save it as UTF-8"),
+        (b"\xfe\xffx", "f.yaml:1:1", "the file is UTF-16 text: save it as UTF-8"),
+        (b"\xff\xfex", "f.yaml:1:1", "the file is UTF-16 text: save it as UTF-8"),
+        (b"a\x00", "f.yaml:1:1", "the file looks like UTF-16 text (NUL bytes): save it as UTF-8"),
+        (b"\x00a", "f.yaml:1:1", "the file looks like UTF-16 text (NUL bytes): save it as UTF-8"),
+        (b"a: 1\nb: \xe9t\n", "f.yaml:2:4", f"not UTF-8: byte 0xE9 {NOT_UTF8}"),
+        (b"\xc3\xa9\xe9", "f.yaml:1:2", f"not UTF-8: byte 0xE9 {NOT_UTF8}"),  # columns count characters
+        (b"ab\n\n\xff", "f.yaml:3:1", f"not UTF-8: byte 0xFF {NOT_UTF8}"),
+    ],
+)
+def test_bytes_that_are_no_utf8_are_named_at_their_place(data, where, expected):
+    with pytest.raises(GraphError) as err:
+        decode(data, "f.yaml")
+    assert (str(err.value.where), err.value.message) == (where, expected)
+
+
+@pytest.mark.parametrize(
+    "data, text", [(b"\x00\x00", "\x00\x00"), (b"a", "a"), (b"", ""), (b"\xef\xbb\xbfa: 1", "a: 1")]
+)
+def test_utf8_is_decoded_past_its_byte_order_mark(data, text):
+    assert decode(data, "f.yaml") == text
+
+
+@pytest.mark.parametrize(
+    "text, where, expected",
+    [
+        ("a\x00", "f.yaml:1:2", "control character U+0000 (NUL) in a text file (is it a binary file?)"),
+        (
+            "ab\ncd\x08",
+            "f.yaml:2:3",
+            "control character U+0008 (backspace) in a text file (is it a binary file?)",
+        ),
+        (
+            "\n\n  \x0b",
+            "f.yaml:3:3",
+            "control character U+000B (vertical tab) in a text file (is it a binary file?)",
+        ),
+        ("\x0c", "f.yaml:1:1", "control character U+000C (form feed) in a text file (is it a binary file?)"),
+        ("\x1b", "f.yaml:1:1", "control character U+001B (ESC) in a text file (is it a binary file?)"),
+        ("\x7f", "f.yaml:1:1", "control character U+007F (DEL) in a text file (is it a binary file?)"),
+        ("\x01", "f.yaml:1:1", "control character U+0001 in a text file (is it a binary file?)"),
+    ],
+)
+def test_a_control_character_is_named_at_its_line_and_column(text, where, expected):
+    with pytest.raises(GraphError) as err:
+        check_text(text, "f.yaml")
+    assert (str(err.value.where), err.value.message) == (where, expected)
+
+
+def test_a_text_may_be_as_long_as_the_limit(monkeypatch):
+    monkeypatch.setattr(yamlio, "MAX_FILE_BYTES", 2**20)
+    assert check_text("a" * (2**20 - 2) + "\n\x85", "f.yaml") is None  # NEL is a line break, not a control
+    with pytest.raises(GraphError) as err:
+        check_text("a" * (2**20 + 1), "f.yaml")
+    assert (str(err.value.where), err.value.message) == (
+        "f.yaml",
+        "larger than 1 MiB (the limit, yamlio.MAX_FILE_BYTES)",
+    )
+
+
+# ----- files ---------------------------------------------------------------------------------------
+def test_a_file_may_be_as_large_as_the_limit(tmp_path, monkeypatch):
+    monkeypatch.setattr(yamlio, "MAX_FILE_BYTES", 2**20)
+    f = tmp_path / "g.yaml"
+    f.write_bytes(b"#" * 2**20)
+    assert read_text(f) == "#" * 2**20
+    f.write_bytes(b"#" * (2**20 + 1))
+    with pytest.raises(GraphError) as err:
+        read_text(f, "world file")
+    assert (str(err.value.where), err.value.message) == (
+        str(f),
+        "world file is larger than 1 MiB (the limit, yamlio.MAX_FILE_BYTES)",
+    )
+
+
+def read_error(*args, **kwargs) -> tuple[str, str]:
+    with pytest.raises(GraphError) as err:
+        read_text(*args, **kwargs)
+    return str(err.value.where), err.value.message
+
+
+def test_a_file_that_cannot_be_read_is_reported_at_the_path_or_where_it_was_named(tmp_path):
+    line = Location("g.yaml", 3, 5)
+    missing, folder = str(tmp_path / "nope.yaml"), str(tmp_path)
+    assert read_error("") == ("None", "graph file: the path is empty")
+    assert read_error("", "world file") == ("None", "world file: the path is empty")
+    assert read_error(missing) == (missing, "cannot read graph file: No such file or directory")
+    assert read_error(missing, "world file", line) == (
+        "g.yaml:3:5",
+        f"cannot read world file '{missing}': No such file or directory",
+    )
+    assert read_error(folder) == (folder, "graph file is a directory, not a file")
+    assert read_error(folder, where=line) == (
+        "g.yaml:3:5",
+        f"graph file '{folder}' is a directory, not a file",
+    )
+    assert read_error("/dev/null") == (
+        "/dev/null",
+        "graph file is not a regular file (a device, FIFO or socket)",
+    )
+
+
+def test_load_yaml_file_reads_then_loads_with_positions_in_the_file(tmp_path):
+    f = tmp_path / "g.yaml"
+    f.write_bytes(b"\xef\xbb\xbfa:\n  b: 1\n")
+    data, pos = load_yaml_file(f)
+    assert data == {"a": {"b": 1}}
+    assert str(pos.at(("a", "b"))) == f"{f}:2:6"
+    assert str(pos.at(("a", "b"), key=True)) == f"{f}:2:3"
+    assert str(pos.at(("a", "zz"))) == f"{f}:1:1"  # the nearest ancestor with a value is the key a:
