@@ -230,4 +230,5 @@ def test_load_yaml_file_reads_then_loads_with_positions_in_the_file(tmp_path):
     assert data == {"a": {"b": 1}}
     assert str(pos.at(("a", "b"))) == f"{f}:2:6"
     assert str(pos.at(("a", "b"), key=True)) == f"{f}:2:3"
-    assert str(pos.at(("a", "zz"))) == f"{f}:1:1"  # the nearest ancestor with a value is the key a:
+    assert str(pos.at(("a", "zz"))) == f"{f}:2:3"  # the nearest ancestor: the mapping under a:
+    assert str(pos.at(("zz", 0))) == f"{f}:1:1"
