@@ -35,6 +35,8 @@ def test_an_input_left_to_its_default_is_a_value_of_its_port(mode, batch):
     assert rec["seen.y"].tolist() == [[6.0] * batch] * 3
     assert rec["seen.z"].tolist() == [[[2.5, 0.5]] * batch] * 3
     u, v, n, w = Seen.calls[-1]
+    # a writable array, like the output of a block wired to the port
+    assert v.flags.writeable and w.flags.writeable
     if mode == "single":
         assert (type(u), u, type(n), n) == (float, 2.0, int, 3)
         assert (v.shape, v.dtype, w.dtype) == ((2,), np.float64, np.float64)
@@ -44,6 +46,7 @@ def test_an_input_left_to_its_default_is_a_value_of_its_port(mode, batch):
         assert (n.shape, n.dtype, n.tolist()) == ((batch,), np.int64, [3] * batch)
         assert (v.shape, w.shape, w.dtype) == ((batch, 2), (batch, 2), np.float64)
         assert w.tolist() == [[1.0, -1.0]] * batch
+        assert u.flags.writeable and n.flags.writeable
 
 
 def test_stack_of_scalars_is_a_vector_in_the_single_mode():
