@@ -96,7 +96,9 @@ def edited_text(origin: Origin, new: dict[str, Any], extends: str | None = None)
         _patch_map(doc, origin.data, new)
     else:
         _patch_variant(doc, origin, new, extends)
-    after = _dump(rt, doc)
+    # ruamel keeps the '\r' of a CRLF file in its comments ('# x\r' + '\n'); a raw CR is a line
+    # break in YAML, so none belongs in ruamel's text: its lines end in '\n', made ``newline`` here
+    before, after = before.replace("\r", ""), _dump(rt, doc).replace("\r", "")
     if newline != "\n":
         before, after = before.replace("\n", newline), after.replace("\n", newline)
     return bom + merge(text, before, after)

@@ -219,3 +219,65 @@ def test_a_multiline_string_is_a_literal_block():
 @pytest.mark.parametrize("value, written", [([1.0, 2], "[1.0, 2]"), ([True, 2], "[true, 2]")])
 def test_an_item_that_only_changes_its_type_is_written(value, written):
     assert edited("l: [1, 2]\n", lambda d: d.__setitem__("l", value)) == f"l: {written}\n"
+
+
+# ----- lines ruamel lays out differently, next to an edit -------------------------------------------
+WRAPPED = "k: {a: 1,\n  b: 2}\nz: 0\n"
+
+
+def test_a_key_added_after_or_before_a_wrapped_mapping_leaves_its_lines_as_they_were():
+    assert edited(WRAPPED, lambda d: d.update({"k": d.pop("k"), "w": 1, "z": d.pop("z")})) == (
+        "k: {a: 1,\n  b: 2}\nw: 1\nz: 0\n"
+    )
+    assert edited(WRAPPED, lambda d: d.update({"w": 1, "k": d.pop("k"), "z": d.pop("z")})) == (
+        "w: 1\nk: {a: 1,\n  b: 2}\nz: 0\n"
+    )
+
+
+@pytest.mark.parametrize(
+    "text, edit, expected",
+    [
+        (  # a shorter first line keeps its comment at the same column
+            "k: {a: 1,      # one\n  b: 2}  # two\n",
+            lambda d: d["k"].__setitem__("a", 7),
+            "k: {a: 7,      # one\n  b: 2}  # two\n",
+        ),
+        (  # more lines than the file had: the new ones without comments
+            "k: {a: 1,      # one\n  b: 2}  # two\n",
+            lambda d: d["k"].update(c=333333, d=4444444, e=5),
+            "k: {a: 1,      # one\n  b: 2,  # two\n  c: 333333,\n  d: 4444444,\n  e: 5}\n",
+        ),
+        (  # a line longer than its comment's column: one space before the comment
+            "k: {alpha: 1, beta: 2,\n  c: 3}  # x\n",
+            lambda d: d["k"].__setitem__("alpha", 100000),
+            "k: {alpha: 100000,\n  beta: 2, c: 3} # x\n",
+        ),
+        (  # no comma within the width: the first one; none at all: the rest whole
+            "k: {a: 1,\n  b: 2}\n",
+            lambda d: d["k"].update(a=123456789, b=123456789),
+            "k: {a: 123456789,\n  b: 123456789}\n",
+        ),
+        (  # commas inside quotes are no place to break
+            "k: {a: 'long, long, string', b: 2,\n  c: 3}\n",
+            lambda d: d["k"].__setitem__("c", 4),
+            "k: {a: 'long, long, string', b: 2,\n  c: 4}\n",
+        ),
+        ("k: [1, 2,  # a\n  3]  # b\n", lambda d: d["k"].append(4), "k: [1, 2,  # a\n  3, 4] # b\n"),
+    ],
+)
+def test_an_edited_flow_collection_is_wrapped_as_the_file_wrapped_it(text, edit, expected):
+    assert edited(text, edit) == expected
+
+
+# ----- line ends and byte-order mark ---------------------------------------------------------------
+@pytest.mark.parametrize(
+    "text, key, expected",
+    [
+        ("a: 1  # x\r\nb: 2  # y\r\n", "b", "a: 1  # x\r\nb: 3  # y\r\n"),
+        ("a: 1  # x\r\nb: 2\r\n", "a", "a: 3  # x\r\nb: 2\r\n"),
+        ("\ufeffa: 1\nb: 2\n", "a", "\ufeffa: 3\nb: 2\n"),
+        ("a: 1\nb: 2", "b", "a: 1\nb: 3\n"),
+    ],
+)
+def test_crlf_line_ends_and_a_byte_order_mark_are_kept(text, key, expected):
+    assert edited(text, lambda d: d.__setitem__(key, 3)) == expected
