@@ -341,11 +341,19 @@ def merge(original: str, before: str, after: str) -> str:
 
 def _both(base: list[str], ours: list[str], theirs: list[str]) -> list[str]:
     """Lines that ruamel lays out differently (``ours`` in the file, ``base`` from ruamel) and that an
-    edit changed (``theirs``): the file's lines if the edit only adds lines before or after them,
-    else the edited ones."""
+    edit changed (``theirs``): the file's lines if the edit only adds lines before or after them or
+    only changes lines before or after them (those lines edited), else the edited ones."""
     for start in range(len(theirs) - len(base) + 1):
         if theirs[start : start + len(base)] == base:
             return theirs[:start] + ours + theirs[start + len(base) :]
+    # an edit of the lines just before (or after) the ones ruamel lays out differently: the edited
+    # lines from the edit, the others from the file
+    for n in range(1, len(base)):
+        head, tail = base[:n], base[n:]
+        if ours[:n] == head and theirs[len(theirs) - len(tail) :] == tail:
+            return _edited(head, theirs[: len(theirs) - len(tail)]) + ours[n:]
+        if theirs[:n] == head and ours[len(ours) - len(tail) :] == tail:
+            return ours[: len(ours) - len(tail)] + _edited(tail, theirs[n:])
     if len(theirs) == 1 and len(ours) > 1:
         return _rewrapped(theirs[0], ours)
     return theirs

@@ -281,3 +281,15 @@ def test_an_edited_flow_collection_is_wrapped_as_the_file_wrapped_it(text, edit,
 )
 def test_crlf_line_ends_and_a_byte_order_mark_are_kept(text, key, expected):
     assert edited(text, lambda d: d.__setitem__(key, 3)) == expected
+
+
+@pytest.mark.parametrize(
+    "text, key, expected",
+    [
+        ("a: 1\nb: [1,\n  2]  # c\n", "a", "a: 3\nb: [1,\n  2]  # c\n"),
+        ("b: [1,\n  2]\na: 1\n", "a", "b: [1,\n  2]\na: 3\n"),
+        ("a: 1\r\nb: [1,\r\n  2]  # c\r\n", "a", "a: 3\r\nb: [1,\r\n  2]  # c\r\n"),
+    ],
+)
+def test_an_edit_next_to_a_wrapped_collection_leaves_it_as_the_file_wrapped_it(text, key, expected):
+    assert edited(text, lambda d: d.__setitem__(key, 3)) == expected
