@@ -148,9 +148,10 @@ class LearningNeuron(Block):
             return self
 
     def configure(self):
-        self._thresholds = np.asarray(self.thresholds, dtype=float)
+        # pydantic has made thresholds and w0 floats; int64 periods also where numpy's int is 32-bit
+        self._thresholds = np.asarray(self.thresholds)
         self._periods = np.asarray(self.periods, dtype=np.int64)
-        w = np.zeros(len(self.sensors)) if self.w0 is None else np.asarray(self.w0, dtype=float)
+        w = np.zeros(len(self.sensors)) if self.w0 is None else np.asarray(self.w0)
         if self.weights_file is not None:
             stored = load_weights(self.weights_file)
             unknown = sorted(set(stored) - set(self.sensors))
