@@ -397,14 +397,14 @@ def load_yaml(text: str, file: str) -> tuple[Any, Positions]:
 #: re-reads for its clearer message
 _REREAD_CHARS = 2**18
 _REREAD_DEPTH = 16
-_BRACKETS = re.compile(r"[\[\]{}]")
+_BRACKETS = re.compile(r"([\[{])|[\]}]")  # group 1: an opening bracket
 
 
 def _flow_depth(text: str) -> int:
     """The deepest nesting of ``[`` and ``{`` (quotes ignored: an upper bound is enough)."""
     depth = deepest = 0
     for m in _BRACKETS.finditer(text):
-        depth = depth + 1 if m.group() in "[{" else max(depth - 1, 0)
+        depth = depth + 1 if m.group(1) else max(depth - 1, 0)
         deepest = max(deepest, depth)
     return deepest
 

@@ -229,3 +229,13 @@ def test_a_param_path_to_a_subgraph_lists_all_its_blocks():
         "'loop.x': 'loop' is a subgraph; name a parameter of one of its blocks"
         " (drive, sum, neuron, delay, gain)",
     )
+
+
+def test_the_purpose_prefixes_a_bad_port_path_too(top):
+    g, d = top
+    with pytest.raises(GraphError) as err:
+        check_paths(g, ports=["one.q"], purpose="the recorder")
+    assert (
+        str(err.value)
+        == f"{d}/top.yaml:3:8: the recorder reads 'one.q': block 'one' has no output 'q' (outputs: y)"
+    )

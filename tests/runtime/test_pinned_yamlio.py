@@ -232,3 +232,22 @@ def test_load_yaml_file_reads_then_loads_with_positions_in_the_file(tmp_path):
     assert str(pos.at(("a", "b"), key=True)) == f"{f}:2:3"
     assert str(pos.at(("a", "zz"))) == f"{f}:2:3"  # the nearest ancestor: the mapping under a:
     assert str(pos.at(("zz", 0))) == f"{f}:1:1"
+
+
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        # a closed '[]' brings the depth back to 0: 16 levels after it are 16
+        (
+            "a: []\nb: " + "[" * 16 + BAD + "]" * 16 + "\n",
+            "f.yaml:2:26: invalid YAML: expected ',' or ']', but got '}'",
+        ),
+        # one bracket closed of 16 open, two opened: 17
+        (
+            "a: " + "[" * 15 + "[], [[" + BAD + "]" * 17 + "\n",
+            "f.yaml:1:31: invalid YAML: did not find expected ',' or ']'",
+        ),
+    ],
+)
+def test_the_flow_depth_counts_each_bracket_once(text, expected):
+    assert message(text) == expected
