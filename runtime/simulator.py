@@ -542,16 +542,17 @@ class Simulator:
             self.t, 0, n, self._S, self._H, self._chunk_inputs(series, a, n), _chunk_records(R, a, n), W
         )
         batched = self.mode == "batched"
-        if found is None:  # only a probe saw it (the checking loop tests what the blocks make)
+        if found is None:
+            # only a probe of a graph input can see it: the checking loop tests every block's
+            # output and state, which a probe records unchanged, and the inputs were tested
+            # before the run, so the caller's array changed during it (from stop())
             for i in self._float_probes if R else ():
                 rows = np.asarray(R[i][a : a + n], dtype=float)
                 k = first_bad_tick(rows)
                 if k is not None:
-                    src = self.probe_sources[self._plan.probe_keys[i]]
-                    inst, v, idx = first_bad(rows[k], batched, self.batch)
-                    if src.kind == "input":  # its array was changed during the run (by stop())
-                        return Hit("input", None, src.name, None, self.t + k, inst, v, idx), n
-                    return Hit("output", src.name, src.port, None, self.t + k, inst, v, idx), n
+                    name = self.probe_sources[self._plan.probe_keys[i]].name
+                    where = first_bad(rows[k], batched, self.batch)
+                    return Hit("input", None, name, None, self.t + k, *where), n
             raise RunError(
                 f"a non-finite value appeared in ticks {self.t}..{self.t + n - 1}, "
                 f"and the replay did not find it"
