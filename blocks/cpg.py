@@ -24,8 +24,8 @@ def _plain(v):
 
 
 def _initial_pairs(block: Block, x0) -> np.ndarray:
-    """``x0`` as an array of shape (2,) or (batch, 2)."""
-    arr = np.asarray(x0, dtype=float)
+    """``x0`` (floats: pydantic has checked its pairs) as an array of shape (2,) or (batch, 2)."""
+    arr = np.asarray(x0)
     if arr.ndim == 2 and len(arr) != block.batch:
         raise ParameterError(f"{block.type_name}: x0 has {len(arr)} pairs for a batch of {block.batch}")
     return arr
