@@ -251,3 +251,34 @@ def test_load_yaml_file_reads_then_loads_with_positions_in_the_file(tmp_path):
 )
 def test_the_flow_depth_counts_each_bracket_once(text, expected):
     assert message(text) == expected
+
+
+# ----- alias expansion counted value by value ------------------------------------------------------
+def bomb_message(n: int) -> str:
+    return (
+        f"alias '*x' expands the document by more than {n} values (the limit, yamlio.MAX_ALIAS_NODES):"
+        " an alias bomb?"
+    )
+
+
+@pytest.mark.parametrize(
+    "text, limit, expected",
+    [
+        ("a: &x [1, 2, 3, 4]\nb: *x\nc: *x\n", 10, None),  # 5 values each: 10 in all
+        ("a: &x [1, 2, 3, 4]\nb: *x\nc: *x\nd: *x\n", 10, "f.yaml:4:4: " + bomb_message(10)),
+        ("a: &x {p: 1, q: 2}\nb: *x\n", 5, None),  # the mapping, its keys and values
+        ("a: &x {p: 1, q: 2}\nb: *x\n", 4, "f.yaml:2:4: " + bomb_message(4)),
+        ("a: &x k\n*x : 1\nb: *x\n", 2, None),  # an alias key counts too
+        ("a: &x k\n*x : 1\nb: *x\n", 1, "f.yaml:3:4: " + bomb_message(1)),
+        ("a: &x [[1, 2], [3]]\nb: *x\n", 6, None),  # nested: 1 + (1 + 2) + (1 + 1)
+        ("a: &x [[1, 2], [3]]\nb: *x\n", 5, "f.yaml:2:4: " + bomb_message(5)),
+        ("a: &y [1, 2]\nb: &x [*y, *y]\nc: *x\n", 13, None),  # 3 + 3 for b's aliases, 1 + 3 + 3 for c
+        ("a: &y [1, 2]\nb: &x [*y, *y]\nc: *x\n", 12, "f.yaml:3:4: " + bomb_message(12)),
+    ],
+)
+def test_the_values_aliases_add_are_counted_against_the_limit(monkeypatch, text, limit, expected):
+    monkeypatch.setattr(yamlio, "MAX_ALIAS_NODES", limit)
+    if expected is None:
+        assert load_yaml(text, "f.yaml")[0] is not None
+    else:
+        assert message(text) == expected
