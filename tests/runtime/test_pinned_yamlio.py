@@ -101,6 +101,10 @@ def test_a_document_that_is_no_graph_data_is_a_located_error(text, expected):
     [
         ("a: &k x\n*k : 1\n", {"a": "x", "x": 1}),  # an aliased key
         ("a: {true: 1, 2: 2, 1.5: 3, b: 4}\n", {"a": {True: 1, 2: 2, 1.5: 3, "b": 4}}),
+        (
+            "a: {False: 0, TRUE: 1}\n",
+            {"a": {False: 0, True: 1}},
+        ),  # true and false, of any case, are fine keys
         ("a: [1,\n\t2]\n", {"a": [1, 2]}),  # a tab inside flow brackets is whitespace
         ("a: !!set {x}\nb: !!omap [x: 1]\n", {"a": {"x": None}, "b": [{"x": 1}]}),
         ("\ufeffa: 1\n", {"a": 1}),
