@@ -158,10 +158,9 @@ def _recorded(path: Path, key: str) -> np.ndarray:
             raise param_error(f"Replay: array '{key}' of '{path}' cannot be read ({exc})", "file") from None
     if arr.dtype.kind not in "iuf":
         raise param_error(f"Replay: array '{key}' of '{path}' holds {arr.dtype} values, not numbers", "key")
-    if arr.ndim >= 2:
-        why = check_size(arr.shape[2:], f"array '{key}' of '{path}': a sample of shape")
-        if why:
-            raise param_error(f"Replay: {why}", "key")
+    why = check_size(arr.shape[2:], f"array '{key}' of '{path}': a sample of shape")  # () below 2 axes
+    if why:
+        raise param_error(f"Replay: {why}", "key")
     arr = arr.astype(float)
     _finite(arr, f"array '{key}' of '{path}'", "key")
     return arr

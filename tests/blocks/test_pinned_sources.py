@@ -54,6 +54,13 @@ def validate(tmp_path, monkeypatch, capsys, text: str) -> str:
         ("rec.npz", "zero", "6:13", "Replay: data needs at least one sample along its first axis"),
         (
             "rec.npz",
+            "obj",
+            "6:13",
+            "Replay: array 'obj' of 'rec.npz' cannot be read "
+            "(Object arrays cannot be loaded when allow_pickle=False)",
+        ),
+        (
+            "rec.npz",
             "deep",
             "7:12",
             "Replay: array 'deep' of 'rec.npz': a sample of shape has 17 axes; the limit is 16 "
@@ -75,6 +82,7 @@ def test_a_recording_at_fault_is_reported_at_the_parameter_that_names_it(
         inf=inf,
         zero=np.zeros((0, 1)),
         deep=np.zeros((1, 1) + (1,) * 17),
+        obj=np.array([[1.0], [None]], dtype=object),  # a pickle: never unpickled from a file one was sent
     )
     line = validate(tmp_path, monkeypatch, capsys, FILE_GRAPH.format(file=file, key=key))
     assert line == f"g.yaml:{where}: block 'src': {message}"
