@@ -286,3 +286,17 @@ def test_the_values_aliases_add_are_counted_against_the_limit(monkeypatch, text,
         assert load_yaml(text, "f.yaml")[0] is not None
     else:
         assert message(text) == expected
+
+
+def test_an_alias_may_expand_to_exactly_the_depth_limit():
+    # b's 33 brackets put the alias at depth 34; x's 30 levels and its scalar reach depth 64
+    text = "a: &x " + "[" * 30 + "1" + "]" * 30 + "\nb: " + "[" * 33 + "*x" + "]" * 33 + "\n"
+    data, _ = load_yaml(text, "f.yaml")
+    inner = data["b"]
+    for _ in range(33 + 29):
+        (inner,) = inner
+    assert inner == [1]
+    deeper = text.replace("[" * 30 + "1" + "]" * 30, "[" * 31 + "1" + "]" * 31)
+    assert message(deeper) == (
+        "f.yaml:2:37: nested more than 64 levels deep once aliases are expanded (the limit, yamlio.MAX_DEPTH)"
+    )
