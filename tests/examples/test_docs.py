@@ -69,6 +69,7 @@ def test_docs_python_examples_run(page, tmp_path):
 
 def test_api_reference_lists_every_module_of_the_block_library(hooks):
     entries = hooks.modules_markdown("cpgflow.blocks").split("\n\n")
-    modules = sorted(p.stem for p in (Path(__file__).resolve().parents[2] / "blocks").glob("[!_]*.py"))
+    package = Path(importlib.util.find_spec("cpgflow.blocks").origin).parent  # wherever it is installed
+    modules = sorted(p.stem for p in package.glob("[!_]*.py"))
     assert entries == [f"::: cpgflow.blocks.{name}" for name in modules]
     assert "<!-- cpgflow: modules cpgflow.blocks -->" in (DOCS / "site" / "api" / "blocks.md").read_text()
