@@ -177,6 +177,9 @@ def stage(dest: Path, rev: str | None) -> None:
     for pkg in PACKAGES:
         shutil.copytree(src / pkg, dest / "cpgflow" / pkg, ignore=ignore)
     shutil.copytree(src / "tests", dest / "tests", ignore=ignore)
+    # tests that run a command on a shipped graph as a user would (the shipped diagrams') read
+    # graphs/ where the repository has it too
+    shutil.copytree(src / "graphs", dest / "graphs", ignore=ignore)
     shutil.copytree(src / "examples", dest / "examples", ignore=ignore)
     shutil.copytree(src / "docs", dest / "docs", ignore=ignore)
     for name in ("README.md", "pyproject.toml"):  # pytest's options and markers live in pyproject
