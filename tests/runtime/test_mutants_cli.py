@@ -81,7 +81,8 @@ def test_draw_names_the_formats_a_wrong_suffix_could_have_been(tmp_path, capsys)
     assert main(["draw", PAIR, "--output", str(out)]) == 2
     _, err = lines(capsys)
     assert (
-        err[0] == f"command line: --output {out}: the suffix picks the format, one of .svg, .png, .dot, .mmd, .html"
+        err[0] == f"command line: --output {out}: the suffix picks the format, one of "
+        ".svg, .png, .dot, .mmd, .html"
     )
     assert not out.exists()
 
