@@ -84,6 +84,16 @@ EQUIVALENT: dict[str, tuple[str, str]] = {
         "8eb3b4e24f07",
         'kind in "iu" -> in "XXiuXX": a dtype kind is one letter, and no kind is X',
     ),
+    "cpgflow.runtime.flatten.x__const_port__mutmut_25": (
+        "8eb3b4e24f07",
+        'Port("const") -> Port("CONST"): the port only carries the dtype and shape of a probed '
+        "constant; nothing reads its name",
+    ),
+    "cpgflow.blocks.sources.x__samples__mutmut_67": (
+        "a731e6ca2c7a",
+        "first.item() if isinstance(first, np.generic) or True: the branch sees only non-empty "
+        "arrays of a non-number kind, whose first element is always a numpy scalar",
+    ),
     "cpgflow.blocks.cpg.xǁChaosCPGǁ_on_change__mutmut_58": (
         "354650993bff",
         "p + 0 -> p - 0: both are the copy of p the comment asks for",
