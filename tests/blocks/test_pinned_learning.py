@@ -18,19 +18,24 @@ from cpgflow.runtime.cli import main
 from cpgflow.runtime.fileformat import InputSpec
 
 
-def frozen(params: dict, sensors=("A", "B", "C")) -> Graph:
-    """A LearningNeuron that does not learn (e = 0), its sensors graph inputs."""
+def learning(params: dict, sensors=("A", "B", "C"), error: float = 0.0) -> Graph:
+    """A LearningNeuron 'learn' under a constant error 'err', its sensors graph inputs."""
     g = Graph()
     for name in sensors:
         g.inputs[name] = InputSpec(dtype="float64")
-    g.add("zero", "Constant", {"value": 0.0})
+    g.add("err", "Constant", {"value": error})
     wires = {name: f"inputs.{name}" for name in sensors}
-    g.add("learn", "LearningNeuron", {"sensors": list(sensors), **params}, inputs={**wires, "e": "zero.y"})
+    g.add("learn", "LearningNeuron", {"sensors": list(sensors), **params}, inputs={**wires, "e": "err.y"})
     g.probe("learn.w", "learn.v", "learn.p")
     return g
 
 
-def run_frozen(g: Graph, mode: str, ticks: int = 2, **signals: float) -> dict:
+def frozen(params: dict, sensors=("A", "B", "C")) -> Graph:
+    """A LearningNeuron that does not learn (e = 0)."""
+    return learning(params, sensors)
+
+
+def run_graph(g: Graph, mode: str, ticks: int = 2, **signals: float) -> dict:
     batch = 1 if mode == "single" else 2
     shape = (ticks,) if batch == 1 else (ticks, batch)
     inputs = {name: np.full(shape, value) for name, value in signals.items()}
@@ -41,7 +46,7 @@ def test_a_weight_file_overrides_w0_only_for_the_sensors_it_names(tmp_path, mode
     f = tmp_path / "w.yaml"
     f.write_text("weights: {B: 0.7}\n")
     g = frozen({"w0": [0.1, 0.2, 0.3], "weights_file": str(f), "learn": False})
-    rec = run_frozen(g, mode, A=1.0, B=0.5, C=2.0)
+    rec = run_graph(g, mode, A=1.0, B=0.5, C=2.0)
     for i in range(rec["learn.w"].shape[1]):
         assert rec["learn.w"][:, i].tolist() == [[0.1, 0.7, 0.3]] * 2
         # v(0) = 0 selects the first period; v(1) = 0.1·1 + 0.7·0.5 + 0.3·2 = 1.05 ≥ 0.8: period 9
@@ -52,24 +57,15 @@ def test_a_weight_file_overrides_w0_only_for_the_sensors_it_names(tmp_path, mode
 def test_without_w0_the_sensors_a_weight_file_does_not_name_start_at_zero(tmp_path, mode):
     f = tmp_path / "w.yaml"
     f.write_text("weights: {C: -2}\n")  # an int weight is a number too
-    rec = run_frozen(frozen({"weights_file": str(f)}), mode, A=1.0, B=1.0, C=0.0)
+    rec = run_graph(frozen({"weights_file": str(f)}), mode, A=1.0, B=1.0, C=0.0)
     assert rec["learn.w"][:, 0].tolist() == [[0.0, 0.0, -2.0]] * 2
     assert rec["learn.w"].dtype == np.float64
 
 
 def test_integer_w0_weights_are_real_numbers_that_learn_in_fractions(mode):
     # ω ← ω + α·e·s: 1 + 0.25·0.5·1 = 1.125 after one tick, 1.25 after two
-    g = Graph()
-    g.inputs["A"] = InputSpec(dtype="float64")
-    g.add("err", "Constant", {"value": 0.5})
-    g.add(
-        "learn",
-        "LearningNeuron",
-        {"sensors": ["A"], "w0": [1], "alpha": 0.25},
-        inputs={"A": "inputs.A", "e": "err.y"},
-    )
-    g.probe("learn.w")
-    rec = run_frozen(g, mode, ticks=3, A=1.0)
+    g = learning({"w0": [1], "alpha": 0.25}, sensors=("A",), error=0.5)
+    rec = run_graph(g, mode, ticks=3, A=1.0)
     assert rec["learn.w"][:, 0, 0].tolist() == [1.0, 1.125, 1.25]
 
 
@@ -80,7 +76,7 @@ def test_integer_w0_weights_are_real_numbers_that_learn_in_fractions(mode):
 def test_the_period_map_selects_the_next_period_from_each_threshold_on(v, p, mode):
     # thresholds [0.5, 1]: v < 0.5 -> 7, 0.5 ≤ v < 1 -> 3, v ≥ 1 -> 5 (any order of periods)
     g = frozen({"w0": [1.0], "thresholds": [0.5, 1.0], "periods": [7, 3, 5]}, ("A",))
-    rec = run_frozen(g, mode, A=v)
+    rec = run_graph(g, mode, A=v)
     assert rec["learn.p"].dtype == np.int64
     assert rec["learn.p"][:, 0].tolist() == [7, p]  # p(0) = map(v = 0) = 7
 
@@ -193,16 +189,7 @@ def test_a_weight_file_is_utf8_whatever_the_locale(tmp_path):
 
 
 def test_save_weights_refuses_a_block_that_is_no_learning_neuron_and_writes_one_instance(tmp_path):
-    g = Graph()
-    g.inputs["A"] = InputSpec(dtype="float64")
-    g.add("err", "Constant", {"value": 1.0})
-    g.add(
-        "learn",
-        "LearningNeuron",
-        {"sensors": ["A"], "w0": [0.5], "alpha": 1.0},
-        inputs={"A": "inputs.A", "e": "err.y"},
-    )
-    sim = g.build(batch=2)
+    sim = learning({"w0": [0.5], "alpha": 1.0}, sensors=("A",), error=1.0).build(batch=2)
     with pytest.raises(TypeError) as info:
         save_weights(tmp_path / "w.yaml", sim, "err")
     assert str(info.value) == "block 'err' is a Constant, not a LearningNeuron"
