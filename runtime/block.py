@@ -24,7 +24,6 @@ execution modes: with the batch axis (numpy arrays of shape ``(B, *shape)``) and
 
 from __future__ import annotations
 
-import difflib
 import inspect
 import math
 import types
@@ -36,7 +35,7 @@ import numpy as np
 from pydantic import AfterValidator, BaseModel, BeforeValidator, ConfigDict, Field, ValidationError
 
 from . import mathns
-from .errors import ParameterError
+from .errors import ParameterError, did_you_mean
 
 DTYPES = ("float64", "int64", "bool")
 
@@ -409,9 +408,7 @@ def format_validation(
         loc = ".".join(str(x) for x in err["loc"]) or "?"
         if err["type"] == "extra_forbidden":
             known = list(fields or ())
-            close = difflib.get_close_matches(str(err["loc"][0]), known, n=1)
-            listed = f" (parameters: {', '.join(known) or 'none'})"
-            hint = f" — did you mean '{close[0]}'?" if close else listed
+            hint = did_you_mean(str(err["loc"][0]), known, f" (parameters: {', '.join(known) or 'none'})")
             lines.append(f"{type_name} has no parameter '{loc}'{hint}")
             continue
         got = given.get(str(err["loc"][0]), None) if err["loc"] else None

@@ -26,7 +26,7 @@ from typing import Any
 import numpy as np
 
 from .cliargs import CommandLineError, non_negative_int, option_error, positive_int, seed
-from .errors import CpgflowError, Location, RunError
+from .errors import CpgflowError, Location, RunError, did_you_mean
 from .graph import Graph
 from .interrupt import StopOnSignal
 from .recording import Recording, RecordingWriter, partial_folder
@@ -411,8 +411,7 @@ def load_inputs(path: str, names: Sequence[str]) -> dict[str, np.ndarray]:
             if key in ("t", "time", "dt"):
                 continue
             if key not in names:
-                close = difflib.get_close_matches(key, names, n=1)
-                hint = f" — did you mean '{close[0]}'?" if close else ""
+                hint = did_you_mean(key, names)
                 raise RunError(
                     f"key '{key}' is no input of the graph{hint} (its inputs: {', '.join(names) or 'none'})",
                     where,

@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import difflib
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
 
@@ -56,3 +57,10 @@ class ErrorList(GraphError):
 
     def __str__(self) -> str:
         return "\n".join(str(e) for e in self.errors)
+
+
+def did_you_mean(word: str, choices: Iterable[str], otherwise: str = "") -> str:
+    """`` — did you mean 'X'?`` for the choice closest to a mistyped ``word`` (difflib's
+    ratio ≥ 0.6), else ``otherwise`` (e.g. a list of what there is)."""
+    close = difflib.get_close_matches(word, list(choices))
+    return f" — did you mean '{close[0]}'?" if close else otherwise

@@ -7,7 +7,6 @@ Subgraph members get dotted names ('post.hyst'); their ports are probed as 'post
 
 from __future__ import annotations
 
-import difflib
 import math
 import re
 from dataclasses import dataclass, field
@@ -16,7 +15,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from .block import MAX_PORTS, Block, Port, check_size, shown
-from .errors import CpgflowError, ErrorList, GraphError, Location, ParameterError
+from .errors import CpgflowError, ErrorList, GraphError, Location, ParameterError, did_you_mean
 from .fileformat import REF_PATTERN
 from .nodes import ALL, Node, parse_ref
 
@@ -137,8 +136,7 @@ class _Scope:
                 raise _Skip()
             return bound
         if head not in self.graph.nodes:
-            close = difflib.get_close_matches(head, list(self.graph.nodes), n=1)
-            hint = f" — did you mean '{close[0]}'?" if close else ""
+            hint = did_you_mean(head, list(self.graph.nodes))
             raise GraphError(f"'{ref}': no block named '{head}'{hint}", where)
         node = self.graph.nodes[head]
         if node.is_subgraph:
@@ -171,8 +169,7 @@ class _Scope:
         if head in self.graph.nodes and not self.graph.nodes[head].is_subgraph and "." in rest:
             raise GraphError(f"'{ref}': '{head}' is a block, not a subgraph", where)
         if "." in rest:
-            close = difflib.get_close_matches(head, list(self.subscopes), n=1)
-            hint = f" — did you mean '{close[0]}'?" if close else ""
+            hint = did_you_mean(head, list(self.subscopes))
             raise GraphError(f"'{ref}': no subgraph named '{head}'{hint}", where)
         return self.resolve(ref, where)
 
@@ -445,8 +442,7 @@ def _connections(
     where = node.where("inputs", ALL)
     if outs is None:
         if errors is not None:
-            close = difflib.get_close_matches(src, [*scope.graph.nodes, "inputs"], n=1)
-            hint = f" — did you mean '{close[0]}'?" if close else ""
+            hint = did_you_mean(src, [*scope.graph.nodes, "inputs"])
             errors.append(GraphError(f"{scope.full(name)}: inputs '*': no block named '{src}'{hint}", where))
         return explicit
     remaining = [p for p in ports if p not in explicit]
@@ -514,12 +510,7 @@ def _wire(scope: _Scope, errors: list) -> None:
         connections = _connections(scope, name, node, list(fb.in_ports), errors)
         for port, ref in connections.items():
             if port not in fb.in_ports:
-                close = difflib.get_close_matches(port, list(fb.in_ports), n=1)
-                hint = (
-                    f" — did you mean '{close[0]}'?"
-                    if close
-                    else f" (inputs: {', '.join(fb.in_ports) or 'none'})"
-                )
+                hint = did_you_mean(port, list(fb.in_ports), f" (inputs: {', '.join(fb.in_ports) or 'none'})")
                 errors.append(
                     GraphError(
                         f"{fb.block.type_name} block '{fb.name}' has no input '{port}'{hint}",

@@ -9,7 +9,6 @@ code is saved with the comments, key order and layout of its file (see :mod:`.ro
 from __future__ import annotations
 
 import copy
-import difflib
 import re
 import warnings
 from collections.abc import Iterable, Mapping
@@ -19,7 +18,7 @@ from typing import Any, Literal
 from pydantic import ValidationError
 
 from .block import Block
-from .errors import GraphError, Location, ParameterError
+from .errors import GraphError, Location, ParameterError, did_you_mean
 from .fileformat import NAME_PATTERN, RESERVED, GraphSpec, InputSpec
 from .files import output_error, write_atomic
 from .flatten import FlatGraph, flatten
@@ -298,12 +297,7 @@ class Graph:
         fields = cls.Params.model_fields
         for param in updates:
             if param not in fields:
-                close = difflib.get_close_matches(param, list(fields), n=1)
-                hint = (
-                    f" — did you mean '{close[0]}'?"
-                    if close
-                    else f" (its parameters: {', '.join(fields) or 'none'})"
-                )
+                hint = did_you_mean(param, list(fields), f" (its parameters: {', '.join(fields) or 'none'})")
                 raise ParameterError(f"block '{member}': {cls.__name__} has no parameter '{param}'{hint}")
         effective = dict(node.params)
         for depth in range(len(chain) - 2, -1, -1):  # inner overrides first, the outer ones win
@@ -331,8 +325,7 @@ class Graph:
             if chain and not chain[-1][1].is_subgraph:
                 raise ParameterError(f"'{'.'.join(walked)}' is a block, not a subgraph (in '{path}')")
             if name not in graph.nodes:
-                close = difflib.get_close_matches(name, list(graph.nodes), n=1)
-                hint = f" — did you mean '{close[0]}'?" if close else ""
+                hint = did_you_mean(name, list(graph.nodes))
                 where = f"subgraph '{'.'.join(walked)}'" if walked else f"graph '{self.label}'"
                 raise ParameterError(f"no block named '{name}' in {where}{hint}")
             node = graph.nodes[name]
@@ -389,10 +382,7 @@ class Graph:
         try:
             return self.nodes[name]
         except KeyError:
-            import difflib
-
-            close = difflib.get_close_matches(name, list(self.nodes), n=1)
-            hint = f" — did you mean '{close[0]}'?" if close else ""
+            hint = did_you_mean(name, list(self.nodes))
             raise GraphError(f"no block named '{name}' in graph '{self.label}'{hint}") from None
 
     def find_block(self, path: str) -> Node:

@@ -11,11 +11,10 @@ instead of as a ``KeyError`` minutes into a run::
 
 from __future__ import annotations
 
-import difflib
 from collections.abc import Iterable
 from typing import TYPE_CHECKING
 
-from .errors import CpgflowError, ErrorList, GraphError, Location
+from .errors import CpgflowError, ErrorList, GraphError, Location, did_you_mean
 from .nodes import Node, parse_ref
 
 if TYPE_CHECKING:
@@ -48,8 +47,7 @@ def _for(exc: GraphError, purpose: str) -> GraphError:
 
 
 def _walk(graph: Graph, names: list[str], ref: str) -> tuple[Graph, Node, Location | None]:
-    """The node at ``names`` through subgraphs, with the graph holding it. (A hint names the
-    closest match only: ``close[0]`` is the best whatever ``get_close_matches``' ``n``.)"""
+    """The node at ``names`` through subgraphs, with the graph holding it."""
     g, where = graph, graph.pos.at(("blocks",), key=True) if graph.pos else None
     node = None
     for i, name in enumerate(names):
@@ -62,8 +60,7 @@ def _walk(graph: Graph, names: list[str], ref: str) -> tuple[Graph, Node, Locati
             where = node.where("graph")
             g = node.subgraph
         if name not in g.nodes:
-            close = difflib.get_close_matches(name, list(g.nodes))
-            hint = f" — did you mean '{close[0]}'?" if close else f" (blocks: {', '.join(g.nodes)})"
+            hint = did_you_mean(name, list(g.nodes), f" (blocks: {', '.join(g.nodes)})")
             raise GraphError(
                 f"'{ref}': graph '{g.label}' has no block '{name}'{hint}",
                 where if where is not None else _file_of(g),
@@ -90,8 +87,7 @@ def port_path(graph: Graph, ref: str) -> Node:
         except CpgflowError:
             outs = [p.name for p in cls.outputs]
     if port not in outs:
-        close = difflib.get_close_matches(port, outs)
-        hint = f" — did you mean '{close[0]}'?" if close else f" (outputs: {', '.join(outs) or 'none'})"
+        hint = did_you_mean(port, outs, f" (outputs: {', '.join(outs) or 'none'})")
         raise GraphError(f"'{ref}': block '{head}' has no output '{port}'{hint}", node.where())
     return node
 
@@ -108,8 +104,7 @@ def param_path(graph: Graph, ref: str) -> Node:
         )
     fields = list(node.block_class().Params.model_fields)
     if param not in fields:
-        close = difflib.get_close_matches(param, fields)
-        hint = f" — did you mean '{close[0]}'?" if close else f" (parameters: {', '.join(fields) or 'none'})"
+        hint = did_you_mean(param, fields, f" (parameters: {', '.join(fields) or 'none'})")
         raise GraphError(
             f"'{ref}': {node.type} block '{head}' has no parameter '{param}'{hint}", node.where()
         )

@@ -16,7 +16,6 @@ Validating a graph someone sent you therefore never runs code you have not chose
 
 from __future__ import annotations
 
-import difflib
 import importlib
 import os
 import re
@@ -24,7 +23,7 @@ import sys
 from typing import Any
 
 from .block import Block
-from .errors import GraphError
+from .errors import GraphError, did_you_mean
 from .plugins import BLOCKS, declared
 
 _REGISTRY: dict[str, type[Block]] = {}
@@ -138,8 +137,7 @@ def resolve(type_name: str) -> type[Block]:
     try:
         return _REGISTRY[type_name]
     except KeyError:
-        close = difflib.get_close_matches(type_name, list(_REGISTRY), n=1, cutoff=0.6)
-        hint = f" — did you mean '{close[0]}'?" if close else " (see `cpgflow blocks`)"
+        hint = did_you_mean(type_name, list(_REGISTRY), " (see `cpgflow blocks`)")
         raise GraphError(f"unknown block type '{type_name}'{hint}") from None
 
 
