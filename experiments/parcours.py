@@ -19,7 +19,9 @@ and, over the seeds of ``--seeds`` (one run folder ``OUT/seedN`` each when there
 of where the robot was and what was near it (:mod:`~cpgflow.experiments.scenarios.groundtruth`):
 precision (episodes whose cause was present at their start, within the robot's body length),
 recall (stretches of the cause in which the behaviour was shown), and the false episodes with
-their seed, time and x.
+their seed, time and x; ``groundtruth.md`` ends with the issue's targets (:func:`targets`: at
+least ``MIN_BEHAVIOURS`` distinct behaviours in each seed, no episode outside its cause, no false
+predator escape), each with what was measured and whether it is met.
 
 A behaviour counts as shown once it lasts ``MIN_EPISODE_S`` without a break.
 """
@@ -29,6 +31,7 @@ from __future__ import annotations
 import argparse
 import json
 import time
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -44,6 +47,7 @@ from .options import int_list
 from .registry import experiment
 from .scenarios import EXTRA_PROBES, behaviour_trajectory_axes, behaviours, episodes, period_flags_axes
 from .scenarios import groundtruth as gt
+from .scenarios.behaviour import LABEL
 
 WORLD = "parcours"
 #: 540 s: the robot rests at the lamp from 465-475 s on (seeds 0 and 1)
@@ -199,9 +203,77 @@ def groundtruth_markdown(rows: list[dict[str, Any]], seeds: list[int]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def write_groundtruth(out: Path, rows: list[dict[str, Any]], seeds: list[int]) -> None:
+#: the issue's targets for the parcours over its seeds: distinct behaviours in each seed
+MIN_BEHAVIOURS = 9
+#: the behaviour that must never fire without a predator
+ESCAPE = LABEL["predator"]
+
+
+@dataclass(frozen=True)
+class Target:
+    """One of the parcours' targets, what was measured, and whether it holds."""
+
+    target: str
+    measured: str
+    met: bool
+
+
+def false_episodes(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """Every episode outside its cause (with the tolerance) in the pooled table ``rows``, with
+    its behaviour, in seed and time order."""
+    eps = [{"behaviour": r["behaviour"], **e} for r in rows for e in r["false_episodes"]]
+    return sorted(eps, key=lambda e: (e["seed"] if e["seed"] is not None else -1, e["start_s"]))
+
+
+def targets(results: list[dict[str, Any]], rows: list[dict[str, Any]]) -> list[Target]:
+    """The parcours' targets (issue 12) against the runs ``results`` (one
+    :func:`write_parcours` result per seed) and their pooled ground-truth table ``rows``."""
+    shown = {r["seed"]: r["behaviours_shown"] for r in results}
+    false = false_episodes(rows)
+    escapes = [e for e in false if e["behaviour"] == ESCAPE]
+    return [
+        Target(
+            f">= {MIN_BEHAVIOURS} distinct behaviours in each seed",
+            ", ".join(f"seed {s}: {n}" for s, n in shown.items()),
+            bool(shown) and min(shown.values()) >= MIN_BEHAVIOURS,
+        ),
+        Target(
+            "no episode outside its cause's segment (tolerance: the body length)",
+            f"{len(false)} outside",
+            not false,
+        ),
+        Target("zero false predator escapes", f"{len(escapes)} false", not escapes),
+    ]
+
+
+def targets_markdown(results: list[dict[str, Any]], rows: list[dict[str, Any]]) -> str:
+    """The targets with their measured values and a mark each, and the episodes outside their
+    cause (behaviour, seed, time, x), as markdown."""
+    lines = ["| target | measured | |", "|---|---|---|"]
+    lines += [
+        f"| {t.target} | {t.measured} | {'✓ met' if t.met else '✗ not met'} |" for t in targets(results, rows)
+    ]
+    false = false_episodes(rows)
+    if false:
+        lines += [
+            "",
+            "Episodes outside their cause:",
+            "",
+            "| behaviour | seed | time | x (m) |",
+            "|---|--:|---|--:|",
+        ]
+        lines += [
+            f"| {e['behaviour']} | {e['seed']} | {e['start_s']:.0f}–{e['end_s']:.0f} s | {e['x_m']:.2f} |"
+            for e in false
+        ]
+    return "\n".join(lines) + "\n"
+
+
+def write_groundtruth(
+    out: Path, rows: list[dict[str, Any]], seeds: list[int], results: list[dict[str, Any]] | None = None
+) -> None:
     """``groundtruth.csv`` (one row per behaviour, the false episodes as 'seed:start_s@x_m') and
-    ``groundtruth.md``."""
+    ``groundtruth.md`` (with the targets against the runs ``results``, if given)."""
     write_csv(
         out / "groundtruth.csv",
         [*GROUNDTRUTH_COLUMNS, "false_episodes"],
@@ -213,27 +285,50 @@ def write_groundtruth(out: Path, rows: list[dict[str, Any]], seeds: list[int]) -
             for r in rows
         ],
     )
-    write_atomic(out / "groundtruth.md", groundtruth_markdown(rows, seeds))
+    md = groundtruth_markdown(rows, seeds)
+    write_atomic(out / "groundtruth.md", md + ("\n" + targets_markdown(results, rows) if results else ""))
+
+
+def seed_folder(out: Path, seed: int, seeds: list[int]) -> Path:
+    """Where the run of ``seed`` goes: ``out`` itself when it is the only seed, else ``out/seedN``."""
+    return out if len(seeds) == 1 else out / f"seed{seed}"
+
+
+def run_seeds(
+    out: Path,
+    seeds: list[int],
+    seconds: float,
+    world: str = WORLD,
+    quiet: bool = True,
+    args: argparse.Namespace | None = None,
+) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
+    """One parcours run per seed (into :func:`seed_folder`): each run's :func:`write_parcours`
+    result (with the main job's run folder too when ``args``, the command's options, are given),
+    and the ground-truth table pooled over the seeds, written to ``out`` (:func:`write_groundtruth`)."""
+    results, per_seed = [], []
+    for seed in seeds:
+        rec, w, wall = run_parcours(seed, seconds, world, progress=not quiet)
+        folder = seed_folder(out, seed, seeds)
+        if args is not None:
+            write_run(folder, rec, w, args, "completed", wall)  # the main job's run folder
+        judged = gt.judge(rec, w, MIN_EPISODE_S, seed=seed)
+        results.append(write_parcours(folder, rec, w, seed, judged))
+        per_seed.append(judged[1])
+        if not quiet:
+            r = results[-1]
+            print(
+                f"parcours, seed {seed}: {r['behaviours_shown']} behaviours shown: "
+                + " -> ".join(r["behaviours"])
+            )
+    rows = gt.table(gt.pooled(per_seed))
+    write_groundtruth(out, rows, seeds, results)
+    return results, rows
 
 
 @experiment("parcours", "the walking parcours, its behaviours in sequence (Fig. 3B, C)", _args)
 def parcours(args: argparse.Namespace) -> int:
     out = Path(args.out)
-    seeds = args.seeds or [args.seed]
-    per_seed = []
-    for seed in seeds:
-        rec, world, wall = run_parcours(seed, args.seconds, args.world, progress=not args.quiet)
-        folder = out if len(seeds) == 1 else out / f"seed{seed}"
-        write_run(folder, rec, world, args, "completed", wall)  # the main job's run folder
-        judged = gt.judge(rec, world, MIN_EPISODE_S, seed=seed)
-        result = write_parcours(folder, rec, world, seed, judged)
-        per_seed.append(judged[1])
-        if not args.quiet:
-            print(
-                f"parcours, seed {seed}: {result['behaviours_shown']} behaviours shown: "
-                + " -> ".join(result["behaviours"])
-            )
-    write_groundtruth(out, gt.table(gt.pooled(per_seed)), seeds)
+    run_seeds(out, args.seeds or [args.seed], args.seconds, args.world, args.quiet, args)
     if not args.quiet:
         print((out / "groundtruth.md").read_text(), end="")
     return 0

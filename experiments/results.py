@@ -2,10 +2,13 @@
 
     cpgflow experiment results --out docs
 
-It runs every Table 1 scenario (``cpgflow scenario``) for each seed, the parcours (``cpgflow
-experiment parcours``), and every experiment registered with ``results=True`` (with its default
-options; each writes a ``summary.md`` into its folder), and writes ``results.md`` with a verdict
-table, one section per scenario with its figure and checks, the GIFs of :data:`GIFS` that are in
+It runs every Table 1 scenario (``cpgflow scenario``) for each seed of ``--seeds`` (default
+0-4), the parcours (``cpgflow experiment parcours``) for each seed of ``--parcours-seeds``
+(default 0-2), and every experiment registered with ``results=True`` (with its default options;
+each writes a ``summary.md`` into its folder), and writes ``results.md`` with a verdict table
+(each scenario's passes over the seeds), one section per scenario with its figure and checks, the
+parcours' targets (issue 12) with a mark each and its per-behaviour ground-truth table pooled
+over its seeds, the GIFs of :data:`GIFS` that are in
 the page's folder (``cpgflow render`` draws them; this command does not), and the sections of the
 other experiments. Figures go to ``results/`` next to the page. A scenario's link in the table is
 ``#NAME``, its heading's anchor on GitHub and on the docs site alike.
@@ -25,6 +28,10 @@ from .options import add_sweep_options, int_list
 from .registry import REGISTRY, experiment
 
 FIGURES = "results"
+#: the seeds of every scenario (issue 12: all of Table 1 passes for seeds 0-4)
+SCENARIO_SEEDS = range(5)
+#: the seeds of the parcours (issue 12's targets hold over 3 seeds)
+PARCOURS_SEEDS = range(3)
 #: the GIFs the page shows if they are in its folder (drawn by ``cpgflow render``, not by this
 #: command): file, what it shows, the commands that draw it
 GIFS = (
@@ -37,8 +44,7 @@ GIFS = (
     (
         "untrapping.gif",
         "Self-untrapping in the world `trap`: chaos frees the caught right front leg (3–13 s, real speed)",
-        "cpgflow run --world trap --seconds 25 --set controller.pre.losing_contact.threshold=1.7 "
-        "--set controller.pre.losing_contact.release=1.5 --out runs/trap && cpgflow render runs/trap "
+        "cpgflow run --world trap --seconds 25 --out runs/trap && cpgflow render runs/trap "
         "--gif --video-size 320x180 --video-fps 8 --start 3 --end 13",
     ),
 )
@@ -48,13 +54,25 @@ def _args(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--seeds",
         type=int_list,
-        default=[0, 1],
-        help="sensor-noise seeds of every scenario (default 0,1); figures show the first",
+        default=list(SCENARIO_SEEDS),
+        help="sensor-noise seeds of every scenario (default 0-4); figures show the first",
+    )
+    p.add_argument(
+        "--parcours-seeds",
+        type=int_list,
+        default=list(PARCOURS_SEEDS),
+        help="seeds of the parcours, its ground truth pooled over them (default 0-2); figure: the first",
     )
     p.add_argument(
         "--scenarios", type=lambda s: s.split(","), default=None, help="only these scenarios (default all)"
     )
     add_sweep_options(p)
+    p.add_argument(
+        "--parcours-seconds",
+        type=float,
+        default=None,
+        help="simulated seconds of each parcours run (default 540)",
+    )
     p.add_argument("--no-parcours", action="store_true", help="leave the parcours out")
     p.add_argument(
         "--no-others", action="store_true", help="leave out the experiments registered with results=True"
@@ -86,6 +104,13 @@ def _fmt(value) -> str:
     return f"{value:.3g}" if isinstance(value, float) else str(value)
 
 
+def seed_text(seeds: list[int]) -> str:
+    """'0–4' for consecutive seeds, else '0, 2, 5'."""
+    if len(seeds) > 2 and list(seeds) == list(range(seeds[0], seeds[-1] + 1)):
+        return f"{seeds[0]}–{seeds[-1]}"
+    return ", ".join(map(str, seeds))
+
+
 def scenarios_section(verdicts: dict[tuple[str, int], dict], names: list[str], seeds: list[int]) -> str:
     from .scenarios import SCENARIOS
 
@@ -96,14 +121,19 @@ def scenarios_section(verdicts: dict[tuple[str, int], dict], names: list[str], s
         "computed from the recording (`experiments/scenarios/`); run one with "
         "`cpgflow scenario NAME [--seed S]`. A verdict passes when every check passes.",
         "",
-        "| scenario | Table 1 | expected | " + " | ".join(f"seed {s}" for s in seeds) + " | wall s |",
-        "|---|---|---|" + "---|" * len(seeds) + "---|",
+        f"| scenario | Table 1 | expected | passed (seeds {seed_text(seeds)}) | failed | wall s |",
+        "|---|---|---|--:|---|--:|",
     ]
     for n in names:
         sc = SCENARIOS[n]
-        cells = ["passed" if verdicts[(n, s)]["passed"] else "**FAILED**" for s in seeds]
+        failed = [s for s in seeds if not verdicts[(n, s)]["passed"]]
+        count = f"{len(seeds) - len(failed)}/{len(seeds)}"
         wall = sum(verdicts[(n, s)]["wall_s"] for s in seeds) / len(seeds)
-        lines.append(f"| [`{n}`](#{n}) | {sc.row} | {sc.expect} | " + " | ".join(cells) + f" | {wall:.1f} |")
+        lines.append(
+            f"| [`{n}`](#{n}) | {sc.row} | {sc.expect} | {count if not failed else f'**{count}**'} | "
+            + (f"**seed {', '.join(map(str, failed))}**" if failed else "–")
+            + f" | {wall:.1f} |"
+        )
     for n in names:
         sc = SCENARIOS[n]
         v0 = verdicts[(n, seeds[0])]
@@ -128,38 +158,51 @@ def scenarios_section(verdicts: dict[tuple[str, int], dict], names: list[str], s
     return "\n".join(lines) + "\n"
 
 
-def parcours_section(result: dict[str, Any], seconds: float) -> str:
-    from .parcours import groundtruth_markdown
+def parcours_section(results: list[dict[str, Any]], rows: list[dict[str, Any]], seconds: float) -> str:
+    """The parcours over its seeds: the issue's targets with a mark each, the distinct behaviours
+    per seed, the per-behaviour ground-truth table ``rows`` pooled over the seeds (with the
+    episodes outside their cause), and the first seed's figure and episodes. ``results``: one
+    :func:`~.parcours.write_parcours` result per seed, in seed order."""
+    from .parcours import groundtruth_markdown, seed_folder, targets_markdown
 
-    eps = "\n".join(
-        f"| {e['start_s']:.0f}–{e['end_s']:.0f} s | {e['behaviour']} |" for e in result["episodes"]
-    )
-    truth = (
-        ["", groundtruth_markdown(result["groundtruth"], [result["seed"]]).rstrip("\n")]
-        if "groundtruth" in result
-        else []
-    )
+    seeds = [r["seed"] for r in results]
+    first = results[0]
+    figure = (seed_folder(Path(FIGURES) / "parcours", first["seed"], seeds) / "parcours.png").as_posix()
+    eps = [f"| {e['start_s']:.0f}–{e['end_s']:.0f} s | {e['behaviour']} |" for e in first["episodes"]]
+    per_seed = [
+        f"| {r['seed']} | {r['behaviours_shown']} | " + " → ".join(r["behaviours"]) + " |" for r in results
+    ]
     return (
         "\n".join(
             [
                 "## The parcours (Fig. 3B, C)",
                 "",
-                f"One continuous run of {seconds:g} s in `robots/worlds/parcours.yaml` "
-                "(`cpgflow experiment parcours`), between barriers: level floor with a predator attack, "
-                "a gentle incline, an upward slope, rough ground with holes, a downward slope, a lamp. The "
+                f"One continuous run of {seconds:g} s per seed (seeds {seed_text(seeds)}) in "
+                "`robots/worlds/parcours.yaml` (`cpgflow experiment parcours --seeds "
+                f"{','.join(map(str, seeds))}`), between barriers: level floor with a predator attack, a "
+                "gentle incline, an upward slope, rough ground with holes, a downward slope, a lamp. The "
                 "behaviour at each tick is read from the recording (the period chosen and the detector flag "
-                f"behind it, the orienting unit, the reflex); an episode counts from "
-                f"{result['min_episode_s']:g} s on. "
-                f"**{result['behaviours_shown']} distinct behaviours**, in order of first appearance: "
-                + " → ".join(result["behaviours"])
-                + ".",
+                "behind it, the orienting unit, the reflex); an episode counts from "
+                f"{first['min_episode_s']:g} s on, and is judged against the ground truth of where the "
+                "robot was and what was near it (`experiments/scenarios/groundtruth.py`).",
                 "",
-                f"![parcours]({FIGURES}/parcours/parcours.png)",
+                "The targets of issue 12 over these seeds:",
+                "",
+                targets_markdown(results, rows).rstrip("\n"),
+                "",
+                "| seed | distinct behaviours | in order of first appearance |",
+                "|--:|--:|---|",
+                *per_seed,
+                "",
+                groundtruth_markdown(rows, seeds).rstrip("\n"),
+                "",
+                f"Seed {first['seed']}:",
+                "",
+                f"![parcours]({figure})",
                 "",
                 "| time | behaviour |",
                 "|---|---|",
-                eps,
-                *truth,
+                *eps,
             ]
         )
         + "\n"
@@ -220,7 +263,7 @@ def other_sections(fig_dir: Path, out: Path, args: argparse.Namespace) -> str:
     _args,
 )
 def results(args: argparse.Namespace) -> int:
-    from .parcours import SECONDS, run_parcours, write_parcours
+    from .parcours import SECONDS, run_seeds
     from .scenarios import SCENARIOS
 
     out = Path(args.out)
@@ -231,10 +274,9 @@ def results(args: argparse.Namespace) -> int:
     verdicts = run_scenarios(names, args.seeds, fig_dir, args)
     sections = [scenarios_section(verdicts, names, args.seeds)]
     if not args.no_parcours:
-        rec, world, _ = run_parcours(args.seeds[0], SECONDS, progress=not args.quiet)
-        sections.append(
-            parcours_section(write_parcours(fig_dir / "parcours", rec, world, args.seeds[0]), SECONDS)
-        )
+        seconds = args.parcours_seconds or SECONDS
+        runs, rows = run_seeds(fig_dir / "parcours", args.parcours_seeds, seconds, quiet=args.quiet)
+        sections.append(parcours_section(runs, rows, seconds))
     if videos := videos_section(out):
         sections.append(videos)
     if not args.no_others:
