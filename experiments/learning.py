@@ -53,8 +53,6 @@ from .trials import run_trials
 
 #: seconds per chunk of a learning run (convergence is checked between chunks)
 CHUNK_S = 5.0
-#: the current error's dead zone Θ (the error block's ``theta``, a fraction of the full scale)
-THETA = P.DEFAULT_CURRENT.rpartition(".")[0] + ".theta"
 
 
 @dataclass(frozen=True)
@@ -141,7 +139,7 @@ def current_scale(task: Task = SLOPE) -> float:
 
 def dead_zone(task: Task = SLOPE) -> float:
     """Θ in A: the current error's dead zone (a fraction of the sensor's full scale)."""
-    return float(param_value(learning_graph(task), THETA)) * current_scale(task)
+    return float(param_value(learning_graph(task), P.DEAD_ZONE)) * current_scale(task)
 
 
 def stopping_gait(I_d: float, currents: dict[int, float], order: Sequence[int], theta: float) -> int | None:

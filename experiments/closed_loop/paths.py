@@ -109,8 +109,11 @@ LEARNER = Paths(
 SLOPE_SENSOR = "controller.gait.s_IM.y"
 CURRENT_RANGE = "controller.gait.current.in_range"  # the current sensor's full scale, A
 DEFAULT_CURRENT = "controller.gait.error.I_d"  # I_d, a fraction of that full scale
+DEAD_ZONE = "controller.gait.error.theta"  # the error's dead zone Θ, a fraction of that full scale
 
-SLOPE_LEARNING = Paths("SLOPE_LEARNING", ports=(SLOPE_SENSOR,), params=(CURRENT_RANGE, DEFAULT_CURRENT))
+SLOPE_LEARNING = Paths(
+    "SLOPE_LEARNING", ports=(SLOPE_SENSOR,), params=(CURRENT_RANGE, DEFAULT_CURRENT, DEAD_ZONE)
+)
 
 # the escape example: the predator detector learns against pain
 PAIN = "controller.gait.pain.y"
