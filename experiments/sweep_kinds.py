@@ -179,34 +179,40 @@ class ScenarioKind(_ClosedLoop):
 # ----- untrapping ---------------------------------------------------------------------------------
 class UntrappingParams(_Params):
     condition: str = Field(
-        "chaos", description="chaos (the normal controller), K (period K forced), lcK (losing contact → K)"
+        "chaos", description="chaos (the shipped controller), K (period K forced), lcK (losing contact → K)"
     )
     seed: int = Field(1, ge=0, le=2**32 - 1, description="sensor noise and the start-pose offset")
-    seconds: float = Field(90.0, gt=0, description="simulated seconds")
-    world: str = Field("trap", description="a trap world: its first terrain hole is the pit")
+    seconds: float = Field(50.0, gt=0, description="simulated seconds")
+    world: str = Field(
+        "trap", description="a trap world (trap, trap_slot, trap_trench): its first terrain hole is the hole"
+    )
 
 
 class UntrappingKind(_ClosedLoop):
     """One trial of ``cpgflow experiment untrapping``."""
 
     name = "untrapping"
-    doc = "one self-untrapping trial (experiment untrapping): a controller, a seed"
+    doc = "one self-untrapping trial (experiment untrapping): a hole shape, a controller, a seed"
     Params = UntrappingParams
     METRICS = {
-        "escaped": "the base got farther than AWAY_M from the pit",
+        "escaped": "the leg freed, then the base farther than AWAY_M from the hole's footprint",
         "t_escape_s": "when it escaped (empty if it did not)",
-        "t_leg_freed_s": "when the caught leg left the pit for good",
+        "t_leg_freed_s": "when the caught leg left the hole's footprint for good",
         "chaos_s": "seconds with control off (p = 0)",
-        "max_distance_m": "the base's largest distance from the pit centre",
+        "max_distance_m": "the base's largest distance from the hole's footprint",
     }
 
     def check(self, runs: Sequence[RunSpec]) -> None:
-        from .untrapping import condition_error
+        from .untrapping import condition_error, world_error
 
         for s in runs:
             err = condition_error(s.params["condition"])
             if err:
                 raise SpecError("condition", err)
+        for w in dict.fromkeys(s.params["world"] for s in runs):
+            err = world_error(w)
+            if err:
+                raise SpecError("world", err)
         _check_closed_loop(runs, None)
 
     def run(self, spec: RunSpec) -> dict[str, Any]:

@@ -1,21 +1,25 @@
-# Self-untrapping (the paper's Fig. 3D, E) over 200 seeds: the normal controller (chaos on
-# losing ground contact) against the forced tetrapod (p = 5), the forced fast wave (p = 8) and
-# the normal controller that switches to the fast wave instead of chaos (lc8). Each seed sets the
-# sensor noise and a small start offset, the same for every controller: a paired comparison.
+# Self-untrapping (the paper's Fig. 3D, E): the right front foot R1 starts in a hole without
+# ground contact, in each of three hole shapes (a square pit, a slot across the walking
+# direction, a trench along it: robots/worlds/trap*.yaml). The shipped controller (chaos on
+# losing ground contact) against every forced periodic gait (p = 4, 5, 6, 8, 9) and the shipped
+# controller that switches to the fast wave instead of chaos (lc8). Each seed sets the sensor
+# noise and a small start offset, the same for every controller: a paired comparison.
 #
 #   cpgflow sweep examples/sweeps/untrapping.yaml --out runs/sweep
 #
-# 800 trials of 90 simulated seconds: about 50 minutes on 2 cores (`--scheduler` for a cluster).
+# 1050 trials of 50 simulated seconds: about 40 minutes on 2 cores (`--scheduler` for a cluster).
+# `cpgflow experiment untrapping --out DIR` runs the same trials and writes the per-shape table.
 name: untrapping
 run: untrapping
-params: {seconds: 90, world: trap}
-axes:                                  # seed by seed, every controller: a sweep stopped early
-  seed: {range: [1, 200]}              # still holds paired trials
-  condition: [chaos, "5", "8", lc8]
+params: {seconds: 50}
+axes:                                  # seed by seed, every shape and controller: a sweep
+  seed: {range: [1, 50]}               # stopped early still holds paired trials
+  world: [trap, trap_slot, trap_trench]
+  condition: [chaos, "4", "5", "6", "8", "9", lc8]
 metrics: [escaped, t_escape_s, t_leg_freed_s, chaos_s, max_distance_m]
 report:                                # escape rates with 95 % intervals; McNemar against chaos
   rate: escaped
   by: [condition]
   pair: seed
   baseline: chaos
-  title: "Self-untrapping: escaped within 90 s, 200 paired seeds"
+  title: "Self-untrapping: escaped within 50 s, 3 hole shapes x 50 paired seeds"
