@@ -263,7 +263,7 @@ def other_sections(fig_dir: Path, out: Path, args: argparse.Namespace) -> str:
     _args,
 )
 def results(args: argparse.Namespace) -> int:
-    from .parcours import SECONDS, run_seeds
+    from .parcours import SECONDS, run_seeds, targets
     from .scenarios import SCENARIOS
 
     out = Path(args.out)
@@ -273,10 +273,15 @@ def results(args: argparse.Namespace) -> int:
     names = args.scenarios or list(SCENARIOS)
     verdicts = run_scenarios(names, args.seeds, fig_dir, args)
     sections = [scenarios_section(verdicts, names, args.seeds)]
+    goals = ""
     if not args.no_parcours:
         seconds = args.parcours_seconds or SECONDS
         runs, rows = run_seeds(fig_dir / "parcours", args.parcours_seeds, seconds, quiet=args.quiet)
         sections.append(parcours_section(runs, rows, seconds))
+        met = [t.met for t in targets(runs, rows)]
+        goals = (
+            f" The parcours (seeds {seed_text(args.parcours_seeds)}) meets {sum(met)} of {len(met)} targets."
+        )
     if videos := videos_section(out):
         sections.append(videos)
     if not args.no_others:
@@ -288,7 +293,8 @@ def results(args: argparse.Namespace) -> int:
         "Regenerate with `cpgflow experiment results --out docs` "
         f"(this page: {time.perf_counter() - start:.0f} s of wall time on the project's 2-core machine). "
         f"{len(verdicts) - len(failed)} of {len(verdicts)} scenario runs passed"
-        + (f"; failed: {', '.join(failed)}." if failed else "."),
+        + (f"; failed: {', '.join(failed)}." if failed else ".")
+        + goals,
         "",
     ]
     write_atomic(out / "results.md", "\n".join(head) + "\n" + "\n".join(sections))

@@ -13,7 +13,18 @@ from __future__ import annotations
 from cpgflow.blocks.selector import STIMULI
 from cpgflow.runtime import Graph, check_paths
 
-from ..closed_loop.paths import FC, MOTOR, PERIOD, POSE, PRE, ROBOT_BLOCK, TARGETS, UPSIDE_DOWN, detector
+from ..closed_loop.paths import (
+    FC,
+    FEET,
+    MOTOR,
+    PERIOD,
+    POSE,
+    PRE,
+    ROBOT_BLOCK,
+    TARGETS,
+    UPSIDE_DOWN,
+    detector,
+)
 
 #: the robot block; its resource is the robot in its physics world
 ROBOT = ROBOT_BLOCK
@@ -31,8 +42,9 @@ FLAGS = STIMULI
 flag_key = detector
 
 
-#: every output the scenarios read from a recording
-PORTS = (PERIOD, POSE, *FC, ROBOT_UD, TARGETS, REFLEX, U_L, U_R, FEET_OFF, *map(flag_key, FLAGS))
+#: every output the scenarios read from a recording (the feet: their ground truth's pits and
+#: turning over, experiments/scenarios/groundtruth.py)
+PORTS = (PERIOD, POSE, FEET, *FC, ROBOT_UD, TARGETS, REFLEX, U_L, U_R, FEET_OFF, *map(flag_key, FLAGS))
 #: every parameter they read
 PARAMS = (POSTURE,)
 #: recorded besides the graph's own probes: all the scenarios read, whatever the graph files probe

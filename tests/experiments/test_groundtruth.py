@@ -194,4 +194,8 @@ def test_parcours_writes_the_table_over_its_seeds(tmp_path):
     from cpgflow.experiments.results import parcours_section
 
     result = json.loads((tmp_path / "seed0" / "parcours.json").read_text())
-    assert "| tripod escape (predator) | predator | 1 | 1 | 1.00 |" in parcours_section(result, 14.0)
+    section = parcours_section([result], result["groundtruth"], 14.0)
+    assert "| tripod escape (predator) | predator | 1 | 1 | 1.00 |" in section
+    # the targets close the pooled table: 14 s show two behaviours, none outside its cause
+    md = (tmp_path / "groundtruth.md").read_text()
+    assert "| seed 0: 2, seed 1: 2 | ✗ not met |" in md and "| 0 false | ✓ met |" in md
