@@ -13,12 +13,15 @@ computed from them offline:
   fires while the gait is selected, as ``cpgflow experiment learning`` measures its slope currents.
 
 The sensitivity study varies the parameters pairwise over their stated ranges (the field
-descriptions of ``ServoCurrent``) and marks which gait is the cheapest on the slope in each cell.
+descriptions of ``ServoCurrent``) and marks which gait is the cheapest on the slope in each cell,
+and which gait slope learning settles on there (:func:`learned`: the error's rule,
+:func:`~.learning.stopping_gait`, with I_d the tripod's level-floor current under the cell's
+model); the summary says which gait learning settles on at the defaults, and why.
 
 Writes ``current_gaits.csv`` (per gait and ground: speed and mean current at the defaults, and the
 sensor's own mean as a check), ``current_sensitivity.csv`` (every grid cell: the parameters, each
-gait's slope current, the cheapest), ``current.png`` (the bars and the heat maps) and
-``summary.md``. ``--recordings FILE`` recomputes everything from an earlier run's
+gait's slope current, the cheapest, the gait learning settles on), ``current.png`` (the bars and
+the heat maps) and ``summary.md``. ``--recordings FILE`` recomputes everything from an earlier run's
 ``recordings.npz`` without simulating.
 """
 
@@ -28,6 +31,7 @@ import argparse
 import io
 import time
 from collections.abc import Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -199,22 +203,72 @@ def cheapest(slope: Sequence[dict[str, Any]], model: ServoCurrent) -> tuple[int,
     return slope[int(np.nanargmin(currents))]["period"], currents
 
 
-def sweep(slope: Sequence[dict[str, Any]], n: int) -> list[dict[str, Any]]:
-    """Every heat-map cell: the pair's values, each gait's slope current, the cheapest gait."""
+@dataclass(frozen=True)
+class Learner:
+    """What slope learning's outcome depends on besides the currents: the order of the learning
+    neuron's map v -> p, and the error's dead zone Θ (A)."""
+
+    order: tuple[int, ...]
+    theta: float
+
+    @classmethod
+    def shipped(cls) -> Learner:
+        """The slope-learning graph's map and Θ."""
+        from .learning import SLOPE, dead_zone, learner_map  # learning imports this registry too
+
+        return cls(tuple(learner_map(SLOPE)[1]), dead_zone())
+
+
+def learned(
+    level: dict[str, Any] | None, slope: Sequence[dict[str, Any]], model: ServoCurrent, learner: Learner
+) -> tuple[float, int | None]:
+    """I_d (the tripod on level floor, ``level``) and the gait slope learning settles on under
+    ``model`` (:func:`~.learning.stopping_gait`: the first gait of the map within Θ of I_d; None:
+    learning does not settle, or the tripod on level floor was not measured)."""
+    from .learning import stopping_gait
+
+    if level is None:
+        return float("nan"), None
+    I_d = mean_current(level, model)
+    currents = {r["period"]: mean_current(r, model) for r in slope}
+    return I_d, stopping_gait(
+        I_d, {p: currents.get(p, np.nan) for p in learner.order}, learner.order, learner.theta
+    )
+
+
+def sweep(
+    slope: Sequence[dict[str, Any]],
+    n: int,
+    level: dict[str, Any] | None = None,
+    learner: Learner | None = None,
+) -> list[dict[str, Any]]:
+    """Every heat-map cell: the pair's values, each gait's slope current, the cheapest gait, and
+    (given the tripod on level floor and the ``learner``) the gait slope learning settles on."""
     rows = []
     for a, (a0, a1), b, (b0, b1) in GRID:
         for va in np.linspace(a0, a1, n):
             for vb in np.linspace(b0, b1, n):
                 model = ServoCurrent(**{a: float(va), b: float(vb)})
                 p, currents = cheapest(slope, model)
+                q = learned(level, slope, model, learner)[1] if learner else None
                 rows.append(
-                    {"x": a, "x_value": va, "y": b, "y_value": vb, "cheapest": p, "currents": currents}
+                    {
+                        "x": a,
+                        "x_value": va,
+                        "y": b,
+                        "y_value": vb,
+                        "cheapest": p,
+                        "learned": q,
+                        "currents": currents,
+                    }
                 )
     return rows
 
 
 # ----- report ------------------------------------------------------------------------------------
 SLOW_WAVE = 9
+#: the gait I_d is measured with, on level floor (as ``cpgflow experiment learning`` does)
+TRIPOD = 4
 
 
 def margin(row: dict[str, Any], periods: Sequence[int]) -> float:
@@ -305,7 +359,73 @@ def load_measures(run: dict[str, Any]) -> dict[str, float]:
     }
 
 
-def summary(runs, rows, periods, n_grid: int, seeds: int) -> str:
+def _tripod_level(runs: Sequence[dict[str, Any]]) -> dict[str, Any] | None:
+    """The run I_d is measured from, the tripod on level floor (None if not measured)."""
+    return next((r for r in runs if r["period"] == TRIPOD and r["ground"] == "level"), None)
+
+
+def learning_lines(runs: Sequence[dict[str, Any]], periods: Sequence[int], learner: Learner) -> list[str]:
+    """The learning outcome the model implies at its defaults, and why: each gait of the map's
+    slope current against I_d ± Θ."""
+    model = ServoCurrent()
+    slope = [_run(runs, p, "slope") for p in periods]
+    I_d, gait = learned(_tripod_level(runs), slope, model, learner)
+    if np.isnan(I_d):
+        return [
+            "",
+            f"(The tripod, p = {TRIPOD}, was not measured on level floor: no I_d, no learning outcome.)",
+        ]
+    current = {r["period"]: mean_current(r, model) for r in slope}
+    lines = [
+        "",
+        "### The learning outcome the model implies",
+        "",
+        f"Slope learning (`cpgflow experiment learning`) takes I_d from the tripod on level floor, here "
+        f"**{I_d:.3f} A**; its error e = ⟨I_a − I_d⟩_Θ, Θ = {learner.theta:.2f} A, is > 0 while the "
+        "gait selected on the slope costs more than I_d + Θ, so the weight grows and v steps through "
+        f"the map in its order ({' → '.join(f'p = {p}' for p in learner.order)}); it stops at the first "
+        "gait within Θ of I_d (`experiments.learning.stopping_gait`), and a gait below I_d − Θ pushes "
+        "v back:",
+        "",
+        "| gait (map order) | slope current (A) | minus I_d (A) | error e |",
+        "|---|--:|--:|---|",
+    ]
+    for p in learner.order:
+        c = current.get(p, float("nan"))
+        excess = c - I_d
+        if np.isnan(c):
+            what = "not measured"
+        elif excess > learner.theta:
+            what = "> 0: steps on"
+        elif abs(excess) < learner.theta:
+            what = "0: **stops here**"
+        else:
+            what = "< 0: pushes back"
+        lines.append(f"| p = {p} ({GAIT_NAMES.get(p, '')}) | {c:.3f} | {excess:+.3f} | {what} |")
+        if not excess > learner.theta:
+            break
+    lines += [
+        "",
+        "So learning settles on **"
+        + (
+            f"p = {gait} ({GAIT_NAMES.get(gait, '')})"
+            if gait is not None
+            else "no gait: a gait of the map was not measured on the slope"
+            if np.isnan(c)
+            else "no gait: it does not settle"
+        )
+        + "** under the model's defaults"
+        + (
+            "; the paper's robot settled on the slow wave (p = 9), which would need every gait before it "
+            "in the map to cost more than I_d + Θ on the slope and the slow wave within Θ of I_d."
+            if gait != SLOW_WAVE
+            else ", as the paper's robot did."
+        ),
+    ]
+    return lines
+
+
+def summary(runs, rows, periods, n_grid: int, seeds: int, learner: Learner | None = None) -> str:
     model = ServoCurrent()
     slope = [_run(runs, p, "slope") for p in periods]
     best, _ = cheapest(slope, model)
@@ -352,9 +472,18 @@ def summary(runs, rows, periods, n_grid: int, seeds: int) -> str:
         if SLOW_WAVE in periods:
             ms = [margin(r, periods) for r in cells]
             text += f"; slow-wave margin {min(ms):+.3f} .. {max(ms):+.3f} A"
+        if learner is not None:
+            outcomes = [r["learned"] for r in cells]
+            text += "; learning settles on " + ", ".join(
+                f"{'none' if q is None else f'p = {q}'} {100 * outcomes.count(q) / len(cells):.0f} %"
+                for q in dict.fromkeys(outcomes)
+            )
         lines.append(text)
     figure = "![current per gait and the slow wave's margin over the model's parameters](current.png)"
-    lines += ["", figure, ""]
+    lines += ["", figure]
+    if learner is not None:
+        lines += learning_lines(runs, periods, learner)
+    lines += [""]
     return "\n".join(lines)
 
 
@@ -416,14 +545,18 @@ def current(args: argparse.Namespace) -> int:
     gaits = gait_rows(runs, ServoCurrent())
     write_csv(out / "current_gaits.csv", list(gaits[0]), [list(r.values()) for r in gaits])
     slope = [_run(runs, p, "slope") for p in periods]
-    rows = sweep(slope, args.grid)
+    learner = Learner.shipped()
+    rows = sweep(slope, args.grid, _tripod_level(runs), learner)
     write_csv(
         out / "current_sensitivity.csv",
-        ["x", "x_value", "y", "y_value", "cheapest", *(f"slope_A_p{p}" for p in periods)],
-        [[r["x"], r["x_value"], r["y"], r["y_value"], r["cheapest"], *r["currents"]] for r in rows],
+        ["x", "x_value", "y", "y_value", "cheapest", "learned", *(f"slope_A_p{p}" for p in periods)],
+        [
+            [r["x"], r["x_value"], r["y"], r["y_value"], r["cheapest"], r["learned"] or "", *r["currents"]]
+            for r in rows
+        ],
     )
     plot(runs, rows, periods, out / "current.png")
-    md = summary(runs, rows, periods, args.grid, args.seeds)
+    md = summary(runs, rows, periods, args.grid, args.seeds, learner)
     write_atomic(out / "summary.md", md)
     if not args.quiet:
         print(md)

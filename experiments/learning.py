@@ -599,7 +599,8 @@ def learning(args: argparse.Namespace) -> int:
         "then a 12° slope of loose soil); which gait saves energy there is measured, not assumed: the "
         "paper's robot found the slow wave (p = 9) on its slope; on this one the learning must stop at "
         "the first gait of its map whose slope current is within the error's dead zone Θ of I_d, "
-        "which follows from the servo current model.\n\n"
+        "which follows from the servo current model (`cpgflow experiment current` predicts it from "
+        "its own runs). I_d and every current below are measured in this experiment's runs.\n\n"
         + md
         + "\n"
         + "".join(f"![{n}]({n})\n\n" for n in figs)

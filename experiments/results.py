@@ -32,6 +32,9 @@ FIGURES = "results"
 SCENARIO_SEEDS = range(5)
 #: the seeds of the parcours (issue 12's targets hold over 3 seeds)
 PARCOURS_SEEDS = range(3)
+#: the order of the other experiments' sections (the current model before the learning outcome it
+#: implies); the rest after them, as registered
+ORDER = ("untrapping", "current", "learning")
 #: the GIFs the page shows if they are in its folder (drawn by ``cpgflow render``, not by this
 #: command): file, what it shows, the commands that draw it
 GIFS = (
@@ -230,7 +233,9 @@ def other_sections(fig_dir: Path, out: Path, args: argparse.Namespace) -> str:
     """Run every experiment registered with ``results=True`` into ``fig_dir/NAME`` and collect the
     ``summary.md`` each writes, its image paths made relative to the page."""
     parts = []
-    for name, exp in REGISTRY.items():
+    for name, exp in sorted(
+        REGISTRY.items(), key=lambda item: ORDER.index(item[0]) if item[0] in ORDER else len(ORDER)
+    ):
         if not exp.results or name == "results":
             continue
         p = argparse.ArgumentParser()

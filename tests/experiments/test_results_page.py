@@ -158,3 +158,33 @@ def test_the_page_runs_the_scenarios_for_seeds_0_to_4_and_the_parcours_for_3_see
 
     assert main([*argv, "--seeds", "0,1", "--parcours-seeds", "3-7", "--parcours-seconds", "20", "-q"]) == 0
     assert called == {"scenarios": [0, 1], "parcours": ([3, 4, 5, 6, 7], 20.0)}
+
+
+# ----- the learning outcome the current model implies ------------------------------------------
+def test_the_current_model_section_says_where_slope_learning_stops_and_why(monkeypatch):
+    from cpgflow.experiments import current_model as C
+
+    monkeypatch.setattr(C, "mean_current", lambda run, model: run["I"])  # currents given, not computed
+    learner = C.Learner(order=(4, 5, 6, 8, 9), theta=0.2)
+
+    def runs(slope: dict[int, float]) -> list[dict]:
+        return [{"period": 4, "ground": "level", "I": 1.5}] + [
+            {"period": p, "ground": "slope", "I": i} for p, i in slope.items()
+        ]
+
+    # the tripod and the tetrapod cost more than I_d + Θ on the slope; the transition gait is the
+    # first within Θ: learning stops there, though the fast wave is closer to I_d
+    slope = {4: 2.0, 5: 1.8, 6: 1.65, 8: 1.5, 9: 1.9}
+    text = "\n".join(C.learning_lines(runs(slope), list(slope), learner))
+    assert C.learned(runs(slope)[0], runs(slope)[1:], None, learner) == (1.5, 6)
+    assert "**1.500 A**" in text and "So learning settles on **p = 6 (transition)**" in text
+    assert "| p = 5 (tetrapod) | 1.800 | +0.300 | > 0: steps on |" in text
+    assert "| p = 6 (transition) | 1.650 | +0.150 | 0: **stops here** |" in text
+    assert "p = 8 (fast wave) |" not in text  # the map's later gaits do not matter
+
+    slope[5] = 1.2  # below I_d − Θ: e < 0 pushes v back before any gait is within Θ
+    text = "\n".join(C.learning_lines(runs(slope), list(slope), learner))
+    assert "< 0: pushes back" in text and "no gait: it does not settle" in text
+    del slope[5]
+    text = "\n".join(C.learning_lines(runs(slope), list(slope), learner))
+    assert "no gait: a gait of the map was not measured on the slope" in text
