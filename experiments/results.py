@@ -8,10 +8,11 @@ It runs every Table 1 scenario (``cpgflow scenario``) for each seed of ``--seeds
 each writes a ``summary.md`` into its folder), and writes ``results.md`` with a verdict table
 (each scenario's passes over the seeds), one section per scenario with its figure and checks, the
 parcours' targets (issue 12) with a mark each and its per-behaviour ground-truth table pooled
-over its seeds, the GIFs of :data:`GIFS` that are in
-the page's folder (``cpgflow render`` draws them; this command does not), and the sections of the
-other experiments. Figures go to ``results/`` next to the page. A scenario's link in the table is
-``#NAME``, its heading's anchor on GitHub and on the docs site alike.
+over its seeds, the GIFs of :data:`GIFS` that are in the page's folder (``cpgflow render`` draws
+them; this command does not), and the sections of the other experiments, the current model's
+before the learning it implies (:data:`ORDER`). Figures go to ``results/`` next to the page (the
+parcours' in ``results/parcours/seedN``). A scenario's link in the table is ``#NAME``, its
+heading's anchor on GitHub and on the docs site alike.
 """
 
 from __future__ import annotations
