@@ -174,35 +174,6 @@ GROUNDTRUTH_COLUMNS = [
 ]
 
 
-def groundtruth_markdown(rows: list[dict[str, Any]], seeds: list[int]) -> str:
-    """The per-behaviour table (rows of :func:`~.scenarios.groundtruth.table`) as markdown."""
-
-    def num(v: float | None) -> str:
-        return "–" if v is None else f"{v:.2f}"
-
-    lines = [
-        f"Behaviour episodes against the ground truth, seeds {', '.join(map(str, seeds))} "
-        f"(an episode of {MIN_EPISODE_S:g} s or more is correct if its cause is present at its start, "
-        f"within the robot's body length, {gt.BODY_LENGTH:.2f} m, on the ground; recall: the cause's "
-        "stretches in which the behaviour was shown; due: those in which Table 1's priority ranks "
-        "the cause first):",
-        "",
-        "| behaviour | cause | episodes | correct | precision | cause stretches | found | recall "
-        "| due | found | due recall | false episodes (seed: t, x) |",
-        "|---|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|---|",
-    ]
-    for r in rows:
-        false = "; ".join(
-            f"{e['seed']}: {e['start_s']:.0f} s, x {e['x_m']:.2f} m" for e in r["false_episodes"]
-        )
-        lines.append(
-            f"| {r['behaviour']} | {r['cause']} | {r['episodes']} | {r['correct']} | {num(r['precision'])} | "
-            f"{r['cause_stretches']} | {r['found']} | {num(r['recall'])} | {r['due_stretches']} | "
-            f"{r['due_found']} | {num(r['due_recall'])} | {false} |"
-        )
-    return "\n".join(lines) + "\n"
-
-
 #: the issue's targets for the parcours over its seeds: distinct behaviours in each seed
 MIN_BEHAVIOURS = 9
 #: the behaviour that must never fire without a predator
@@ -247,21 +218,42 @@ def targets(results: list[dict[str, Any]], rows: list[dict[str, Any]]) -> list[T
 
 
 def targets_markdown(results: list[dict[str, Any]], rows: list[dict[str, Any]]) -> str:
-    """The targets with their measured values and a mark each, and the episodes outside their
-    cause (behaviour, seed, time, x), as markdown."""
+    """The targets with their measured values and a mark each, as a markdown table."""
     lines = ["| target | measured | |", "|---|---|---|"]
     lines += [
         f"| {t.target} | {t.measured} | {'✓ met' if t.met else '✗ not met'} |" for t in targets(results, rows)
     ]
+    return "\n".join(lines) + "\n"
+
+
+def groundtruth_markdown(rows: list[dict[str, Any]], seeds: list[int]) -> str:
+    """The per-behaviour table (rows of :func:`~.scenarios.groundtruth.table`) as markdown, the
+    episodes outside their cause (behaviour, seed, time, x) listed under it."""
+
+    def num(v: float | None) -> str:
+        return "–" if v is None else f"{v:.2f}"
+
+    lines = [
+        f"Behaviour episodes against the ground truth, seeds {', '.join(map(str, seeds))} "
+        f"(an episode of {MIN_EPISODE_S:g} s or more is correct if its cause is present at its start, "
+        f"within the robot's body length, {gt.BODY_LENGTH:.2f} m, on the ground; recall: the cause's "
+        "stretches in which the behaviour was shown; due: those in which Table 1's priority ranks "
+        "the cause first):",
+        "",
+        "| behaviour | cause | episodes | correct | precision | cause stretches | found | recall "
+        "| due | found | due recall |",
+        "|---|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|",
+    ]
+    for r in rows:
+        lines.append(
+            f"| {r['behaviour']} | {r['cause']} | {r['episodes']} | {r['correct']} | {num(r['precision'])} | "
+            f"{r['cause_stretches']} | {r['found']} | {num(r['recall'])} | {r['due_stretches']} | "
+            f"{r['due_found']} | {num(r['due_recall'])} |"
+        )
     false = false_episodes(rows)
+    lines += ["", "Episodes outside their cause:" if false else "No episode outside its cause."]
     if false:
-        lines += [
-            "",
-            "Episodes outside their cause:",
-            "",
-            "| behaviour | seed | time | x (m) |",
-            "|---|--:|---|--:|",
-        ]
+        lines += ["", "| behaviour | seed | time | x (m) |", "|---|--:|---|--:|"]
         lines += [
             f"| {e['behaviour']} | {e['seed']} | {e['start_s']:.0f}–{e['end_s']:.0f} s | {e['x_m']:.2f} |"
             for e in false
