@@ -199,6 +199,7 @@ class UntrappingKind(_ClosedLoop):
         "t_escape_s": "when it escaped (empty if it did not)",
         "t_leg_freed_s": "when the caught leg left the hole's footprint for good",
         "chaos_s": "seconds with control off (p = 0)",
+        "fell": "the robot tilted beyond 60° or turned upside down",
         "max_distance_m": "the base's largest distance from the hole's footprint",
     }
 

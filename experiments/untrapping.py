@@ -55,7 +55,7 @@ from cpgflow.runtime.files import write_atomic, write_csv
 from cpgflow.sweep.report import mcnemar_p, wilson
 
 from .closed_loop.graph import closed_loop_graph, simulate
-from .closed_loop.metrics import GAIT_NAMES, contacts
+from .closed_loop.metrics import FALL_TILT_DEG, GAIT_NAMES, contacts, falls
 from .closed_loop.paths import FEET, PERIOD, POSE, SELECTOR_PERIODS
 from .closed_loop.plots import footfall_axes
 from .figures import pyplot, save
@@ -174,6 +174,7 @@ def run_trial(job: tuple[str | int, int, float, str, tuple]) -> dict[str, Any]:
         "t_escape_s": escaped,
         "t_leg_freed_s": freed,
         "chaos_s": float(np.count_nonzero(p == 0) * rec.dt),
+        "fell": falls(rec) > 0,
         "max_distance_m": float(trap.distance(rec[POSE][:, 0, :2]).max()),
         # traces for the figure
         "t": rec.time,
@@ -230,12 +231,22 @@ def _median(xs: Sequence[float]) -> float | None:
     return float(np.median(xs)) if len(xs) else None
 
 
+def _paired(chaos: dict, rs: Sequence[dict[str, Any]], what) -> tuple[int, int, float]:
+    """(pairs only chaos had ``what``, pairs only this condition had, one-sided McNemar p)."""
+    pairs = [(chaos[k], what(r)) for r in rs if (k := (r["world"], r["seed"])) in chaos]
+    b = sum(1 for x, y in pairs if x and not y)
+    d = sum(1 for x, y in pairs if y and not x)
+    return b, d, mcnemar_p(b, d)
+
+
 def table(rows: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
     """Per shape (world) and condition, then per condition pooled over the shapes (world
     ``POOLED``): escapes/seeds with the 95 % Wilson interval, the median time to escape and to
-    free the leg (over the trials where it happened), and the paired comparison with chaos (the
-    same world and seed): the pairs only chaos escaped, those only this condition escaped, and
-    the one-sided exact McNemar p of chaos escaping more often."""
+    free the leg (over the trials where it happened), the trials where the robot fell, and the
+    paired comparison with chaos (the same world and seed): the pairs only chaos escaped, those
+    only this condition escaped, and the one-sided exact McNemar p of chaos escaping more often;
+    the same for freeing the leg (``freed_*``: the paper's Fig. 3E claim, and the comparison a
+    slow gait's speed does not decide)."""
     rows = [dict(r, world=r.get("world", WORLD)) for r in rows]
     worlds = list(dict.fromkeys(r["world"] for r in rows))
     groups = [(w, [r for r in rows if r["world"] == w]) for w in worlds]
@@ -243,7 +254,7 @@ def table(rows: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
         groups.append((POOLED, rows))
     out = []
     for world, rs_w in groups:
-        chaos = {(r["world"], r["seed"]): r["escaped"] for r in rs_w if r["condition"] == CHAOS}
+        chaos = {(r["world"], r["seed"]): r for r in rs_w if r["condition"] == CHAOS}
         for c in dict.fromkeys(r["condition"] for r in rs_w):
             rs = [r for r in rs_w if r["condition"] == c]
             esc = [r["t_escape_s"] for r in rs if r["escaped"]]
@@ -260,15 +271,20 @@ def table(rows: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
                 "leg_freed": len(freed),
                 "median_leg_freed_s": _median(freed),
                 "median_chaos_s": float(np.median([r["chaos_s"] for r in rs])),
+                "fell": sum(1 for r in rs if r.get("fell")),
                 "chaos_only": None,
                 "this_only": None,
                 "p_chaos_better": None,
+                "freed_chaos_only": None,
+                "freed_this_only": None,
+                "freed_p_chaos_better": None,
             }
             if c != CHAOS and chaos:
-                paired = [(chaos[k], r["escaped"]) for r in rs if (k := (r["world"], r["seed"])) in chaos]
-                b = sum(1 for x, y in paired if x and not y)
-                d = sum(1 for x, y in paired if y and not x)
-                row.update(chaos_only=b, this_only=d, p_chaos_better=mcnemar_p(b, d))
+                b, d, p = _paired({k: r["escaped"] for k, r in chaos.items()}, rs, lambda r: r["escaped"])
+                row.update(chaos_only=b, this_only=d, p_chaos_better=p)
+                freed = {k: r["t_leg_freed_s"] is not None for k, r in chaos.items()}
+                b, d, p = _paired(freed, rs, lambda r: r["t_leg_freed_s"] is not None)
+                row.update(freed_chaos_only=b, freed_this_only=d, freed_p_chaos_better=p)
             out.append(row)
     return out
 
@@ -281,24 +297,28 @@ def markdown_table(summary: Sequence[dict[str, Any]], seconds: float) -> str:
     lines = [
         f"| hole | controller | escaped (base > {AWAY_M:.2f} m from the hole within {seconds:.0f} s) | "
         "95 % interval | median time to escape (s) | leg freed | median time to free the leg (s) | "
-        "median time in chaos (s) | same seeds: only chaos escaped / only this | "
-        "p (chaos escapes more often) |",
-        "|---|---|---|---|---|---|---|---|---|---|",
+        "median time in chaos (s) | fell | same seeds: only chaos escaped / only this | "
+        "p (chaos escapes more often) | leg freed: only chaos / only this | p (chaos frees it more often) |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for s in summary:
         paired = "—" if s["chaos_only"] is None else f"{s['chaos_only']} / {s['this_only']}"
         p = "—" if s["p_chaos_better"] is None else f"{s['p_chaos_better']:.3g}"
+        fpaired = (
+            "—" if s["freed_chaos_only"] is None else f"{s['freed_chaos_only']} / {s['freed_this_only']}"
+        )
+        fp = "—" if s["freed_p_chaos_better"] is None else f"{s['freed_p_chaos_better']:.3g}"
         hole = f"**{s['world']}**" if s["world"] == POOLED else f"`{s['world']}`"
         lines.append(
             f"| {hole} | {label(s['condition'])} | {s['escaped']}/{s['seeds']} | "
             f"{s['low']:.2f}–{s['high']:.2f} | {_s(s['median_escape_s'])} | "
             f"{s['leg_freed']}/{s['seeds']} | {_s(s['median_leg_freed_s'])} | {_s(s['median_chaos_s'])} | "
-            f"{paired} | {p} |"
+            f"{s['fell']}/{s['seeds']} | {paired} | {p} | {fpaired} | {fp} |"
         )
     return (
         "\n".join(lines)
         + "\n\n95 % interval: Wilson's score interval. p: one-sided exact McNemar test over the paired "
-        "trials (the same hole and seed).\n"
+        f"trials (the same hole and seed). Fell: tilted beyond {FALL_TILT_DEG:g}° or upside down.\n"
     )
 
 
@@ -460,7 +480,7 @@ def untrapping(args: argparse.Namespace) -> int:
     conditions = [CHAOS, *args.periods]
     sets = parse_set(args.set)
     rows = run_trials(conditions, range(1, args.seeds + 1), args.seconds, out, args, sets, args.worlds)
-    keys = ["world", "condition", "seed", "escaped", "t_escape_s", "t_leg_freed_s", "chaos_s"]
+    keys = ["world", "condition", "seed", "escaped", "t_escape_s", "t_leg_freed_s", "chaos_s", "fell"]
     keys.append("max_distance_m")
     write_csv(out / "untrapping.csv", keys, [["" if r[k] is None else r[k] for k in keys] for r in rows])
     summary = table(rows)

@@ -16,7 +16,7 @@ axes:                                  # seed by seed, every shape and controlle
   seed: {range: [1, 50]}               # stopped early still holds paired trials
   world: [trap, trap_slot, trap_trench]
   condition: [chaos, "4", "5", "6", "8", "9", lc8]
-metrics: [escaped, t_escape_s, t_leg_freed_s, chaos_s, max_distance_m]
+metrics: [escaped, t_escape_s, t_leg_freed_s, chaos_s, fell, max_distance_m]
 report:                                # escape rates with 95 % intervals; McNemar against chaos
   rate: escaped
   by: [condition]
