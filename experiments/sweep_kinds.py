@@ -182,7 +182,7 @@ class UntrappingParams(_Params):
         "chaos", description="chaos (the shipped controller), K (period K forced), lcK (losing contact → K)"
     )
     seed: int = Field(1, ge=0, le=2**32 - 1, description="sensor noise and the start-pose offset")
-    seconds: float = Field(50.0, gt=0, description="simulated seconds")
+    seconds: float = Field(45.0, gt=0, description="simulated seconds")
     world: str = Field(
         "trap", description="a trap world (trap, trap_slot, trap_trench): its first terrain hole is the hole"
     )

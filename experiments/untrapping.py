@@ -435,10 +435,12 @@ def _worlds(text: str) -> list[str]:
     return items
 
 
-#: simulated seconds per trial: the old 200-seed sweep (90 s trials) freed chaos at a median
-#: 37 s, its 90th percentile 65 s; 50 s fits the budget (3 shapes x 7 conditions x 50 seeds in
-#: about 40 min on 2 cores) and keeps most escapes
-SECONDS = 50.0
+#: simulated seconds per trial: the old 200-seed sweep (90 s trials, a kerbed pit) had chaos
+#: escape at a median 37 s (90th percentile 65 s); 3 shapes x 7 conditions x 50 seeds are 1050
+#: trials, and at ~0.1 s of wall time per simulated second (measured: 4.5-5.5 s per 50 s trial on
+#: a quiet core) 45 s is what fits 40 minutes on 2 cores. It keeps the median, not the tail: a
+#: trial that escapes later counts as not escaped (first 3 seeds: chaos escaped at 25-39 s)
+SECONDS = 45.0
 SEEDS = 50
 
 

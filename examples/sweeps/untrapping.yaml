@@ -7,11 +7,11 @@
 #
 #   cpgflow sweep examples/sweeps/untrapping.yaml --out runs/sweep
 #
-# 1050 trials of 50 simulated seconds: about 40 minutes on 2 cores (`--scheduler` for a cluster).
+# 1050 trials of 45 simulated seconds: about 40 minutes on 2 cores (`--scheduler` for a cluster).
 # `cpgflow experiment untrapping --out DIR` runs the same trials and writes the per-shape table.
 name: untrapping
 run: untrapping
-params: {seconds: 50}
+params: {seconds: 45}
 axes:                                  # seed by seed, every shape and controller: a sweep
   seed: {range: [1, 50]}               # stopped early still holds paired trials
   world: [trap, trap_slot, trap_trench]
@@ -22,4 +22,4 @@ report:                                # escape rates with 95 % intervals; McNem
   by: [condition]
   pair: seed
   baseline: chaos
-  title: "Self-untrapping: escaped within 50 s, 3 hole shapes x 50 paired seeds"
+  title: "Self-untrapping: escaped within 45 s, 3 hole shapes x 50 paired seeds"
