@@ -18,6 +18,8 @@ axes:                                  # seed by seed, every shape and controlle
   condition: [chaos, "4", "5", "6", "8", "9", lc8]
 metrics: [escaped, t_escape_s, t_leg_freed_s, chaos_s, fell, max_distance_m]
 report:                                # escape rates with 95 % intervals; McNemar against chaos
+                                       # (pooled over the shapes: `experiment untrapping` pairs
+                                       # each trial by shape and seed, per shape and pooled)
   rate: escaped
   by: [condition]
   pair: seed
