@@ -57,7 +57,8 @@ def test_r1_starts_hanging_in_the_hole_without_ground_contact_and_never_finds_it
     others = np.stack([rec[k][:, 0] for k in FC[1:]], axis=1)
     assert (np.median(others, axis=0) > 1.0).sum() >= 4  # the other legs stand on the floor
     foot_radius = HexapodParams().leg.foot_radius
-    assert foot[:, 2].min() - foot_radius > -hole.depth + 0.05  # 5 cm and more above the bottom
+    assert foot[:, 2].min() < foot_radius  # pushed down in stance below where the floor would hold it ...
+    assert foot[:, 2].min() - foot_radius > -hole.depth + 0.05  # ... yet 5 cm and more above the bottom
 
 
 def recording(foot_xy, base_xy) -> Recording:
