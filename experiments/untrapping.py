@@ -282,8 +282,8 @@ def table(rows: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
             if c != CHAOS and chaos:
                 b, d, p = _paired({k: r["escaped"] for k, r in chaos.items()}, rs, lambda r: r["escaped"])
                 row.update(chaos_only=b, this_only=d, p_chaos_better=p)
-                freed = {k: r["t_leg_freed_s"] is not None for k, r in chaos.items()}
-                b, d, p = _paired(freed, rs, lambda r: r["t_leg_freed_s"] is not None)
+                chaos_freed = {k: r["t_leg_freed_s"] is not None for k, r in chaos.items()}
+                b, d, p = _paired(chaos_freed, rs, lambda r: r["t_leg_freed_s"] is not None)
                 row.update(freed_chaos_only=b, freed_this_only=d, freed_p_chaos_better=p)
             out.append(row)
     return out
@@ -488,7 +488,9 @@ def untrapping(args: argparse.Namespace) -> int:
     summary = table(rows)
     md = markdown_table(summary, args.seconds)
     write_atomic(out / "untrapping.md", md)
-    pair = pick_pair(rows, conditions[1]) if len(conditions) > 1 else None
+    # Fig. 3E's periodic gait: the tetrapod, the shipped gait on level floor, if it ran
+    shown = "5" if "5" in conditions else conditions[-1]
+    pair = pick_pair(rows, shown) if len(conditions) > 1 else None
     if pair:
         folder = out / "worlds"
         d, e = (
