@@ -35,7 +35,7 @@
   expect: 'command line: --out cli_stim.yaml: is a file, not a folder'
 - id: run-main-world-missing
   args: run --world nowhere --seconds 1 -q --out /tmp/cpgflow-hostile-never/m
-  expect: 'command line: --world nowhere: no world ''nowhere'' (shipped worlds: flat, learn_escape, learn_slope, light, obstacles, parcours, predator, rough, scenario_default, scenario_level, scenario_light, scenario_obstacles, scenario_predator, scenario_predator_ir7, scenario_rough, scenario_slope_down, scenario_slope_up, scenario_strong_light, scenario_trap, slope_down, slope_up, strong_light, trap)'
+  expect: 'command line: --world nowhere: no world ''nowhere'' (shipped worlds: flat, learn_escape, learn_slope, light, obstacles, parcours, predator, rough, scenario_default, scenario_level, scenario_light, scenario_obstacles, scenario_predator, scenario_predator_ir7, scenario_rough, scenario_slope_down, scenario_slope_up, scenario_strong_light, scenario_trap, slope_down, slope_up, strong_light, trap, trap_slot, trap_trench)'
 - id: run-main-world-bad-yaml
   args: run --world cli_world_bad_yaml.yaml --seconds 1 -q --out /tmp/cpgflow-hostile-never/m
   expect: 'cli_world_bad_yaml.yaml:4:1: invalid YAML: expected '','' or '']'', but got ''<stream end>'''
