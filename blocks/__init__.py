@@ -14,6 +14,7 @@ from .preprocessing import (
     LowPassNeuron,
     MinimalRecurrentController,
     SensorScale,
+    StanceContact,
     ThresholdDetector,
 )
 from .psn import PSN
@@ -40,6 +41,7 @@ __all__ = [
     "SensorScale",
     "HysteresisNeuron",
     "LowPassNeuron",
+    "StanceContact",
     "ThresholdDetector",
     "MinimalRecurrentController",
     "PeriodSelector",

@@ -9,9 +9,12 @@ from __future__ import annotations
 
 from typing import Literal
 
+import numpy as np
 from pydantic import BaseModel, Field, model_validator
 
 from cpgflow.runtime import Block, In, Out, State, register
+
+from .motor import CTR, LEGS
 
 
 @register
@@ -166,6 +169,79 @@ class ThresholdDetector(Block):
     def update(self, x, y):
         sx = self._sign * x
         return self.m.where(sx > self._on, self._yes, self.m.where(sx > self._off, y, self._no))
+
+
+@register
+class StanceContact(Block):
+    """Foot contact against the stance the CPG commands, per leg: does a leg that is told to stand
+    find the ground?
+
+    Per leg k, over a leaky window of time constant 1/(1 − w_self) ticks:
+
+        S_k ← w·S_k + (1 − w)·stance_k            (commanded to stance: its CTr command at the
+        L_k ← w·L_k + (1 − w)·stance_k·off_k       SwingGate's stance value, leg down)
+        lost_k = L_k / max(S_k, s_min)             (share of its commanded stance without contact)
+
+    with off_k = 1 while the leg's foot-contact neuron reads no ground (y ≤ 0). A leg that swings
+    counts for nothing, so the share is the same in every gait (a tripod stands half the time, a
+    slow wave five sixths). Two summaries of the six shares, for the detectors of Table 1:
+
+    - ``single``: the largest share minus the second largest — one leg finds no ground where the
+      other five do: that foot hangs in a hole. A change of the ground's grade under the stiff
+      body lifts legs in pairs instead (the middle pair at the foot of a slope, the front and hind
+      pairs at a crest), which leaves ``single`` low.
+    - ``uneven``: Σ over the three segments of |lost_R − lost_L|, left and right legs finding the
+      ground differently: rough ground (bumps and holes differ from side to side), where a grade
+      change under the body lifts both legs of a pair alike.
+
+    The motor commands must come from the previous tick (a UnitDelay after the controller's
+    output): the preprocessing feeds the CPG that makes them.
+    """
+
+    kind = "neuron"
+
+    class Params(BaseModel):
+        w_self: float = Field(
+            0.99, ge=0.0, lt=1.0, description="self weight of the windows; 1/(1 − w_self) ticks (0.99: 3.7 s)"
+        )
+        stance: float = Field(-1.0, description="the CTr command of a leg told to stand (SwingGate's) [G]")
+        s_min: float = Field(
+            0.1,
+            gt=0.0,
+            le=1.0,
+            description="the share of the window a leg must have been commanded to stance before its "
+            "share of lost contact counts (0.1: the first ticks, and a leg held up, read 0) [D]",
+        )
+
+    def input_ports(self):
+        return (
+            In("m", shape=(18,), range=(-1.0, 1.0), doc="motor commands of the previous tick"),
+            *(In(leg, doc=f"foot-contact neuron of {leg}: > 0 = on the ground") for leg in LEGS),
+        )
+
+    outputs = (
+        Out("lost", shape=(6,), range=(0.0, 1.0), doc="per leg R1..L3: share of stance without ground"),
+        Out("single", range=(-1.0, 1.0), doc="largest share minus the second: one leg alone without ground"),
+        Out("uneven", range=(0.0, 3.0), doc="sum over segments of |right − left| share: uneven contact"),
+    )
+    states = (
+        State("S", 1.0, shape=(6,), doc="windowed share of commanded stance (from 1: the window starts as a "
+              "robot that has stood on its feet, so the first ticks, feet still settling, read little)"),
+        State("L", 0.0, shape=(6,), doc="windowed share of commanded stance without contact"),
+    )
+
+    def output(self, S, L):
+        lost = L / np.maximum(S, self.s_min)
+        top = np.sort(lost, axis=-1)
+        single = top[..., -1] - top[..., -2]
+        uneven = np.sum(np.abs(lost[..., :3] - lost[..., 3:]), axis=-1)
+        return lost, single, uneven
+
+    def update(self, m, R1, R2, R3, L1, L2, L3, S, L):
+        stance = (m[..., CTR] <= self.stance + 1e-9).astype(float)
+        off = (np.stack([R1, R2, R3, L1, L2, L3], axis=-1) <= 0.0).astype(float)
+        w = self.w_self
+        return w * S + (1.0 - w) * stance, w * L + (1.0 - w) * stance * off
 
 
 @register

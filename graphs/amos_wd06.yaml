@@ -55,7 +55,11 @@ outputs:
 blocks:
   pre:
     graph: preprocessing.yaml
-    inputs: {"*": inputs}        # every sensor it reads, by name
+    inputs: {"*": inputs, m: m_last.y}   # every sensor it reads, by name; its own commands
+  m_last:                        # the commands of the previous tick: whether a leg told to stand
+    type: UnitDelay              # finds the ground (pre.stance) closes the loop through the CPG
+    params: {shape: [18], initial: -1.0}   # [D] -1: at the start every leg is told to stand
+    inputs: {u: reflex.m}
   gait:
     graph: gait_selection.yaml
     inputs: {"*": pre}           # the nine Table 1 conditions, by name

@@ -10,6 +10,8 @@
 #   LDR1/2    light, front left / right, normalised intensity in [0, 1]
 #   IR7       rear infra-red, normalised proximity in [0, 1], 1 = touching
 #   AW, UD    auditory-wind and upside-down detectors, 0 or 1
+#   m         the controller's own 18 motor commands of the previous tick: which legs it tells
+#             to stand (their CTr command held down by the swing gate)
 #
 # Ticks are control ticks of 0.037 s (27 Hz); a low-pass neuron with self weight w has a time
 # constant of 1/(1 − w) ticks.
@@ -30,6 +32,7 @@ inputs:
   IR7: {doc: "rear proximity, 0..1 (1 = touching)"}
   AW: {doc: "auditory-wind detector, 0 or 1"}
   UD: {doc: "upside-down detector, 0 or 1"}
+  m: {shape: [18], default: -1.0, doc: "the controller's motor commands of the previous tick, legs R1..L3 x TC, CTr, FTi (default: every leg down)"}
 
 outputs:
   upside_down: upside_down.y
@@ -68,40 +71,67 @@ blocks:
     params: {n: 7, weights: [-0.5, -0.5, -0.5, -0.5, -0.5, -0.5, 1.0]}
     inputs: {in0: fc1.y, in1: fc2.y, in2: fc3.y, in3: fc4.y, in4: fc5.y, in5: fc6.y, in6: three.y}
 
-  # Feet off the ground over the last seconds: the one signal both FC detectors read. The
-  # model's legs are stiff, so on uneven ground some stance legs hover a few mm up: on level floor
-  # walking shows 1.5 (p = 5) to 1.9 (p = 4) feet off, on rough ground with holes 1.7-2.5 (up to
-  # 3.15), at the foot of a 10° slope (the middle legs in the air) 2.1-3.1 for tens of seconds,
-  # at its crest (the front and hind legs in the air) up to 3.35, stranded on a ridge 3.2-3.5
-  # (forced-gait and closed-loop runs, `cpgflow scenario`)
+  # Feet off the ground over the last seconds, a count no detector reads any more (the scenarios
+  # record it): it cannot tell one caught leg (1.8-2.0 feet off) from walking at the foot of a
+  # slope (2.1-3.1) or rough ground (1.7-2.5), so the detectors below read which legs, told to
+  # stand, find no ground (stance)
   feet_off_slow:
     type: LowPassNeuron
     params: {w_self: 0.99}       # [D] 0.99: time constant 100 ticks = 3.7 s ("for long")
     inputs: {x: feet_off.y}
 
-  # losing ground contact: more feet off for seconds than walking on rough ground or up a slope
-  # shows. The crest of a 10° slope reaches the level too: a few seconds of chaos there, until the
-  # legs find the ground again
+  # ---- does a leg told to stand find the ground? Per leg, the share of the stance the CPG
+  # commands (its CTr command held down by the swing gate) in which its foot touches nothing,
+  # over 3.7 s (w_self = 0.99 [D]: StanceContact's default, blocks/preprocessing.py); the share
+  # counts once a leg has stood a tenth of the window (s_min = 0.1 [D], the default). Walking on
+  # level floor every leg reads 0.15-0.25 (a foot lands a few ticks after its stance begins); a
+  # foot hanging in a hole 0.9-1.0. A change of grade under the stiff body lifts legs in pairs:
+  # both middle legs at the foot of a slope (0.7-0.96 each, for tens of seconds), the front and
+  # hind pairs at its crest (0.4-0.9)
+  stance:
+    type: StanceContact
+    inputs: {m: inputs.m, R1: fc1.y, R2: fc2.y, R3: fc3.y, L1: fc4.y, L2: fc5.y, L3: fc6.y}
+
+  # losing ground contact: one leg finds no ground where the other five do (the largest share
+  # minus the second largest). The parcours shows at most 0.3-0.45 outside its holes (grade
+  # changes lift pairs: both legs of a pair read alike), a foot hanging in a hole 0.7-0.9
   losing_contact:
     type: ThresholdDetector
     params:
-      threshold: 3.2             # [D] 3.2 feet off on average for seconds: more than half of the legs
-      release: 2.7               # [D] 2.7: contact is back; above the 2.6 that chaos itself shows on
-                                 # rough ground, so the untrapping ends once the legs find ground
-    inputs: {x: feet_off_slow.y}
+      threshold: 0.6             # [D] 0.6: one leg lost more than 60 % of its stance more than any other
+      release: 0.3               # [D] 0.3: the leg stands again (a freed robot in chaos: below 0.3)
+    inputs: {x: stance.single}
 
-  # ---- rough terrain, hole areas: more feet off than walking on level floor explains (a foot in
-  # a hole during stance), or a shaking body. Wide hysteresis: the fast wave it selects lifts
-  # fewer feet (0.85 on level floor) than the tetrapod, so rough ground must hold the detection
-  # down to a level that only level floor goes below
-  rough_fc:
+  # ---- rough terrain, hole areas: left and right legs finding the ground differently (bumps and
+  # holes differ from side to side; Σ over the three segments of |lost_R − lost_L|) while the body
+  # lies level, or a shaking body. Level floor walking reads 0.1-0.2 (at most 0.6 in the turns of
+  # an escape), rough ground 0.6-0.75 (median; 0.15-1.5). At a change of grade the stiff body
+  # rocks on a diagonal and reads as much, but it is pitched: the foot of a 10° slope (4-10°),
+  # the first metre past one (the pitch's slow envelope below) and its crest (3-10°)
+  uneven_contact:
     type: ThresholdDetector
     params:
-      threshold: 2.3             # [D] 2.3 feet off (level floor: 1.5 at p = 5, 1.9 at p = 4; the
-                                 # first strides after a change of period, gait and delay lines
-                                 # still mixed: up to 2.15)
-      release: 1.3               # [D] 1.3 (fast wave on rough ground: > 1.5; on level floor 0.85)
-    inputs: {x: feet_off_slow.y}
+      threshold: 0.5             # [D] 0.5: below the median of rough ground (level floor: < 0.3)
+      release: 0.25              # [D] 0.25
+    inputs: {x: stance.uneven}
+  level_body:
+    type: ThresholdDetector
+    params:
+      direction: below
+      threshold: 0.05            # [D] 0.05 rad = 2.9° mean |pitch| (tilt, 3.7 s): the level floor
+      release: 0.06              # detector's release; released above 0.06 rad = 3.4°
+    inputs: {x: tilt.y}
+  uneven_level:
+    type: Product
+    inputs: {in0: uneven_contact.y, in1: level_body.y}
+  rough_trace:                   # rough ground is rough between its bumps: held for seconds
+    type: LowPassNeuron
+    params: {w_self: 0.98}       # [D] 0.98: 50 ticks; with the 0.05 below, held 5.5 s after the
+    inputs: {x: uneven_level.y}  # last uneven step (rough ground dips below the release for 2-5 s)
+  rough_fc:
+    type: ThresholdDetector
+    params: {threshold: 0.05}    # [D] 0.05: on 3 ticks after uneven contact on level pitch
+    inputs: {x: rough_trace.y}
   gyro:                          # the learning neuron's gyro sensor (an output)
     type: LowPassNeuron
     params:
@@ -143,14 +173,15 @@ blocks:
     type: ThresholdDetector
     params:
       threshold: 0.12            # [D] 0.12 rad = 6.9° nose up
-      release: 0.09              # [D] 0.09 rad = 5.2°
+      release: 0.04              # [D] 0.04 rad = 2.3°: held down to where level floor begins, so
+                                 # leaving a slope (its foot, its crest) is never 'nothing specific'
     inputs: {x: incline.y}
   down_slope:
     type: ThresholdDetector
     params:
       direction: below
       threshold: -0.12           # [D] −0.12 rad = 6.9° nose down
-      release: -0.09             # [D] −0.09 rad
+      release: -0.04             # [D] −0.04 rad, as up_slope
     inputs: {x: incline.y}
   tilt:
     type: LowPassNeuron
@@ -208,9 +239,26 @@ blocks:
                                  # on at threshold = 0.5 (0.25 m) [D]: ThresholdDetector's default
                                  # (blocks/preprocessing.py)
     inputs: {x: inputs.IR7}
+  # the rear IR looks back and level: with the nose up more than the slope explains (the body
+  # rearing on rough ground, 17° in the parcours) it looks down at the floor, 0.3 m behind
+  rearing:
+    type: Sum
+    params: {weights: [1.0, -1.0]}
+    inputs: {in0: pitch.y, in1: incline.y}   # pitch over 0.37 s less pitch over 3.7 s, rad
+  rear_level:
+    type: ThresholdDetector
+    params:
+      direction: below
+      threshold: 0.08            # [D] 0.08 rad = 4.6° above the slope's pitch (a stride pitches the
+      release: 0.1               # body by ±1°); released at 0.1 rad = 5.7°
+      initial: true
+    inputs: {x: rearing.y}
+  behind_level:
+    type: Product
+    inputs: {in0: behind.y, in1: rear_level.y}
   threat:
     type: Sum
-    inputs: {in0: aw.y, in1: behind.y}
+    inputs: {in0: aw.y, in1: behind_level.y}
   # the escape outlasts the stimulus: a low-pass trace of the threat, detected down to 0.05
   escape:
     type: LowPassNeuron

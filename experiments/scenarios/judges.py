@@ -17,7 +17,7 @@ from ..closed_loop import LEGS, contacts, cycle_ticks, speed
 from .behaviour import WALKING, walking
 from .events import turn_back, turn_over
 from .model import Check, Event, Run, scenario, share
-from .paths import FEET_OFF, REFLEX, ROBOT_UD, TARGETS
+from .paths import REFLEX, ROBOT_UD, TARGETS
 
 
 def _phases(on: np.ndarray, period_ticks: int) -> np.ndarray:
@@ -148,41 +148,33 @@ def judge_rough(run: Run, t=ROUGH):
 
 
 # Losing ground contact -------------------------------------------------------------------------
-TRAP = dict(
-    max_onset_s=15.0, min_chaos_s=3.0, beyond_m=0.15, last_s=15.0, min_periodic_share=0.9, max_feet_off=2.0
-)
+TRAP = dict(max_onset_s=25.0, min_chaos_s=3.0, max_freed_s=60.0, last_s=15.0, min_periodic_share=0.9)
 
 
 @scenario(
-    "losing_contact", "Losing ground contact", "scenario_trap", 120.0, "chaos (control off), self-untrapping"
+    "losing_contact", "Losing ground contact", "trap", 120.0, "chaos (control off), self-untrapping"
 )
 def judge_losing_contact(run: Run, t=TRAP):
-    """Stranded on a stone: the robot starts on a ridge with its front and hind legs over the
-    flanks. Several feet off for seconds switch the control off; chaos moves the legs until they
-    find the flanks, the robot climbs down and gets out: it ends past the ridge, walking with a
-    periodic gait on its feet again."""
+    """A leg in a hole (paper Fig. 3D, E): the right front foot starts hanging in a square pit
+    without ground contact (``robots/worlds/trap.yaml``). The leg told to stand finds no ground
+    where the other legs do: the control goes off (chaos); the leg comes out of the pit and stays
+    out, and the robot walks on with a periodic gait."""
+    from ..untrapping import Trap, escape_times
+
     chaos = run.p == TABLE_1["losing_contact"]
     onset = float(np.argmax(chaos) * run.dt) if chaos.any() else float("nan")
-    ridge_start, _ = _segment_x(run.world, 1)
-    _, ridge_end = _segment_x(run.world, 3)
-    x = float(run.pose[-1, 0])
-    off_ridge = max(ridge_start - x, x - ridge_end)  # either way down
+    freed, _ = escape_times(run.rec, Trap.of(run.world))
     last = slice(run.rec.ticks - run.k(t["last_s"]), None)
     return [
         Check("control off (chaos) after (s)", onset, "<=", t["max_onset_s"]),
         Check("seconds of chaos", chaos.sum() * run.dt, ">=", t["min_chaos_s"]),
-        Check("base off the ridge at the end (m)", off_ridge, ">=", t["beyond_m"]),
+        Check("caught leg out of the pit for good after (s)", float("nan") if freed is None else freed, "<=",
+              t["max_freed_s"]),
         Check(
             f"share of periodic gaits in the last {t['last_s']:g} s",
             share(walking(run.p[last])),
             ">=",
             t["min_periodic_share"],
-        ),
-        Check(
-            "feet off the ground at the end (3.7 s mean)",
-            float(run.rec[FEET_OFF][-1, 0]),
-            "<=",
-            t["max_feet_off"],
         ),
     ]
 

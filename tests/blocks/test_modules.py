@@ -8,7 +8,7 @@ import itertools
 import numpy as np
 import pytest
 
-from cpgflow.blocks.motor import JOINT_NAMES
+from cpgflow.blocks.motor import JOINT_NAMES, LEGS
 from cpgflow.blocks.selector import PRIORITY, TABLE_1
 from cpgflow.runtime import Graph, ParameterError
 from cpgflow.runtime.fileformat import InputSpec
@@ -28,7 +28,7 @@ def run_block(type_name, params=None, inputs=None, ticks=None, batch=1, mode=Non
     ticks = ticks or len(next(iter(inputs.values())))
     g = Graph()
     for port, arr in inputs.items():
-        g.inputs[port] = InputSpec(dtype=DTYPES[arr.dtype.kind])
+        g.inputs[port] = InputSpec(dtype=DTYPES[arr.dtype.kind], shape=list(arr.shape[1 + (batch > 1) :]))
     g.add("b", type_name, params or {}, inputs={port: f"inputs.{port}" for port in inputs})
     block = g.validate().blocks["b"].block
     g.probe(*(f"b.{p.name}" for p in block.output_ports()))
@@ -101,6 +101,37 @@ def test_threshold_detector_switches_on_and_off_at_its_two_thresholds():
     np.testing.assert_array_equal(y, [0, 0, 0, 1, 1, 1, 0, 0])
     with pytest.raises(ParameterError, match="inactive side"):
         Graph().add("d", "ThresholdDetector", {"threshold": 0.4, "release": 0.6})
+
+
+def _stance_contact(ctr, contact, w=0.9):
+    """StanceContact driven by CTr commands (ticks, 6) and contacts (ticks, 6) of the legs R1..L3."""
+    m = np.zeros((len(ctr), 18))
+    m[:, 1::3] = ctr
+    inputs = {"m": m, **{leg: contact[:, k] for k, leg in enumerate(LEGS)}}
+    return run_block("StanceContact", {"w_self": w}, inputs)
+
+
+def test_stance_contact_counts_only_the_stance_the_cpg_commands():
+    ticks = 200
+    ctr = np.where(np.arange(ticks)[:, None] % 4 < 2, -1.0, 0.5) * np.ones((1, 6))  # half stance
+    on = np.ones((ticks, 6))
+    off_in_swing = np.where(ctr < -0.5, 1.0, -1.0)  # lifted in every swing: walking, no lost contact
+    out = _stance_contact(ctr, off_in_swing)
+    assert np.abs(out["lost"][-1]).max() < 1e-12 and abs(out["single"][-1]) < 1e-12
+    hanging = on.copy()
+    hanging[:, 0] = -1.0  # R1's foot hangs in a hole: no ground in its stance
+    out = _stance_contact(ctr, hanging)
+    np.testing.assert_allclose(out["lost"][-1], [1, 0, 0, 0, 0, 0], atol=1e-9)
+    assert out["single"][-1] == pytest.approx(1.0)  # one leg alone without ground
+    assert out["uneven"][-1] == pytest.approx(1.0)  # R1 against L1
+    pair = on.copy()
+    pair[:, [1, 4]] = -1.0  # both middle legs in the air: the foot of a slope under a stiff body
+    out = _stance_contact(ctr, pair)
+    assert abs(out["single"][-1]) < 1e-9 and abs(out["uneven"][-1]) < 1e-9
+    held_up = ctr.copy()
+    held_up[:, 0] = 0.5  # a leg never told to stand counts for nothing, whatever its foot reads
+    out = _stance_contact(held_up, hanging)
+    assert abs(out["lost"][-1, 0]) < 1e-12
 
 
 def test_minimal_recurrent_controller_pair_follows_its_equations():
