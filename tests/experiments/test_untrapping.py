@@ -54,8 +54,7 @@ def test_r1_starts_hanging_in_the_hole_without_ground_contact_and_never_finds_it
     foot = rec[FEET][:, 0, LEG]
     assert trap.inside(foot[:, :2]).all()
     assert rec[FC[LEG]][:, 0].max() < 1.0  # N: no ground under it
-    others = np.stack([rec[k][:, 0] for k in FC[1:]], axis=1)
-    assert (np.median(others, axis=0) > 1.0).sum() >= 4  # the other legs stand on the floor
+    assert rec[POSE][:, 0, 2].min() > 0.14  # the body stands on the other legs (0.16 m at the start)
     foot_radius = HexapodParams().leg.foot_radius
     assert foot[:, 2].min() < foot_radius  # pushed down in stance below where the floor would hold it ...
     assert foot[:, 2].min() - foot_radius > -hole.depth + 0.05  # ... yet 5 cm and more above the bottom
