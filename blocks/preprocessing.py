@@ -176,23 +176,29 @@ class StanceContact(Block):
     """Foot contact against the stance the CPG commands, per leg: does a leg that is told to stand
     find the ground?
 
-    Per leg k, over a leaky window of time constant 1/(1 − w_self) ticks:
+    A leg is told to stand while its CTr command sits at the swing gate's stance value; its stance
+    is *settled* once that has lasted ``grace`` ticks (the time a foot needs to come down). Per
+    leg k, over a leaky window of time constant 1/(1 − w_self) ticks:
 
-        S_k ← w·S_k + (1 − w)·stance_k            (commanded to stance: its CTr command at the
-        L_k ← w·L_k + (1 − w)·stance_k·off_k       SwingGate's stance value, leg down)
-        lost_k = L_k / max(S_k, s_min)             (share of its commanded stance without contact)
+        S_k ← w·S_k + (1 − w)·settled_k
+        L_k ← w·L_k + (1 − w)·settled_k·off_k
+        lost_k = L_k / S_k   (0 until S_k ≥ s_min: a leg not yet told to stand for long says nothing)
 
     with off_k = 1 while the leg's foot-contact neuron reads no ground (y ≤ 0). A leg that swings
-    counts for nothing, so the share is the same in every gait (a tripod stands half the time, a
-    slow wave five sixths). Two summaries of the six shares, for the detectors of Table 1:
+    counts for nothing, so the share means the same in every gait. Two summaries of the six
+    shares, for the detectors of Table 1:
 
     - ``single``: the largest share minus the second largest — one leg finds no ground where the
       other five do: that foot hangs in a hole. A change of the ground's grade under the stiff
       body lifts legs in pairs instead (the middle pair at the foot of a slope, the front and hind
       pairs at a crest), which leaves ``single`` low.
-    - ``uneven``: Σ over the three segments of |lost_R − lost_L|, left and right legs finding the
-      ground differently: rough ground (bumps and holes differ from side to side), where a grade
-      change under the body lifts both legs of a pair alike.
+    - ``uneven``: left and right legs finding the ground differently, in a way a stiff body
+      rocking on smooth ground does not explain: with d_k = lost_Rk − lost_Lk for the front (1),
+      middle (2) and hind (3) segments (0 unless both legs say), |d₁ + d₃| + |d₂|. Rough ground's
+      bumps and holes differ from side to side at random. A change of grade lifts both legs of a
+      pair alike (d = 0), and a body on its four corner legs rocks on a diagonal, R1 with L3 or L1
+      with R3, which lifts front and hind legs of opposite sides (d₁ = −d₃): both cancel. With
+      ``rocking: false``, Σ |d_k|.
 
     The motor commands must come from the previous tick (a UnitDelay after the controller's
     output): the preprocessing feeds the CPG that makes them.
@@ -205,12 +211,20 @@ class StanceContact(Block):
             0.99, ge=0.0, lt=1.0, description="self weight of the windows; 1/(1 − w_self) ticks (0.99: 3.7 s)"
         )
         stance: float = Field(-1.0, description="the CTr command of a leg told to stand (SwingGate's) [G]")
+        rocking: bool = Field(True, description="uneven leaves out a diagonal rocking (d1 = -d3)")
+        grace: int = Field(
+            10,
+            ge=0,
+            description="ticks a leg told to stand has to find the ground before its missing contact "
+            "counts (10 = 0.37 s: on level floor a foot lands within 2-9 ticks of its stance command) [D]",
+        )
         s_min: float = Field(
-            0.1,
+            0.3,
             gt=0.0,
             le=1.0,
             description="the share of the window a leg must have been commanded to stance before its "
-            "share of lost contact counts (0.1: the first ticks, and a leg held up, read 0) [D]",
+            "share of lost contact counts (0.3: 1.3 s of stance; with 0.1 the robot's first steps, its "
+            "feet still settling, read as rough ground for 9 s) [D]",
         )
 
     def input_ports(self):
@@ -222,26 +236,33 @@ class StanceContact(Block):
     outputs = (
         Out("lost", shape=(6,), range=(0.0, 1.0), doc="per leg R1..L3: share of stance without ground"),
         Out("single", range=(-1.0, 1.0), doc="largest share minus the second: one leg alone without ground"),
-        Out("uneven", range=(0.0, 3.0), doc="sum over segments of |right − left| share: uneven contact"),
+        Out("uneven", range=(0.0, 3.0), doc="right against left shares that no rocking explains"),
     )
     states = (
-        State("S", 1.0, shape=(6,), doc="windowed share of commanded stance (from 1: the window starts as a "
-              "robot that has stood on its feet, so the first ticks, feet still settling, read little)"),
-        State("L", 0.0, shape=(6,), doc="windowed share of commanded stance without contact"),
+        State("S", 0.0, shape=(6,), doc="windowed share of settled stance"),
+        State("L", 0.0, shape=(6,), doc="windowed share of settled stance without contact"),
+        State("age", 0.0, shape=(6,), doc="ticks each leg has been told to stand, 0 in swing"),
     )
 
-    def output(self, S, L):
-        lost = L / np.maximum(S, self.s_min)
+    def output(self, S, L, age):
+        known = S >= self.s_min  # told to stand long enough to say (not the delayed legs' first ticks)
+        lost = np.where(known, L / np.maximum(S, self.s_min), 0.0)
         top = np.sort(lost, axis=-1)
         single = top[..., -1] - top[..., -2]
-        uneven = np.sum(np.abs(lost[..., :3] - lost[..., 3:]), axis=-1)
+        d = np.where(known[..., :3] & known[..., 3:], lost[..., :3] - lost[..., 3:], 0.0)
+        if self.rocking:
+            uneven = np.abs(d[..., 0] + d[..., 2]) + np.abs(d[..., 1])
+        else:
+            uneven = np.sum(np.abs(d), axis=-1)
         return lost, single, uneven
 
-    def update(self, m, R1, R2, R3, L1, L2, L3, S, L):
-        stance = (m[..., CTR] <= self.stance + 1e-9).astype(float)
+    def update(self, m, R1, R2, R3, L1, L2, L3, S, L, age):
+        told = m[..., CTR] <= self.stance + 1e-9
+        age = np.where(told, age + 1.0, 0.0)
+        settled = (age > self.grace).astype(float)  # time enough for the foot to come down
         off = (np.stack([R1, R2, R3, L1, L2, L3], axis=-1) <= 0.0).astype(float)
         w = self.w_self
-        return w * S + (1.0 - w) * stance, w * L + (1.0 - w) * stance * off
+        return w * S + (1.0 - w) * settled, w * L + (1.0 - w) * settled * off, age
 
 
 @register

@@ -7,6 +7,7 @@
 #               │      └── p ─────────────▲        ▲        ▲
 #               └── upside_down ───────────────────│────────┘
 #   IR1..IR4, LDR1, LDR2 ─► orient ─ u_L, u_R ─────┘
+#   m ─► m_last (one tick later) ─► pre: the legs the controller tells to stand
 #
 # Sensor units assumed (the robot model delivers these; the defaults are a robot standing on
 # level floor in the dark, so `cpgflow run amos_wd06.yaml` needs no input file):
@@ -56,10 +57,6 @@ blocks:
   pre:
     graph: preprocessing.yaml
     inputs: {"*": inputs, m: m_last.y}   # every sensor it reads, by name; its own commands
-  m_last:                        # the commands of the previous tick: whether a leg told to stand
-    type: UnitDelay              # finds the ground (pre.stance) closes the loop through the CPG
-    params: {shape: [18], initial: -1.0}   # [D] -1: at the start every leg is told to stand
-    inputs: {u: reflex.m}
   gait:
     graph: gait_selection.yaml
     inputs: {"*": pre}           # the nine Table 1 conditions, by name
@@ -78,6 +75,10 @@ blocks:
   reflex:
     graph: reflex.yaml
     inputs: {m: motor.m, UD: pre.upside_down}
+  m_last:                        # the commands of the previous tick: whether a leg told to stand
+    type: UnitDelay              # finds the ground (pre.stance) closes the loop through the CPG
+    params: {shape: [18], initial: -1.0}   # [D] -1: at the start every leg is told to stand
+    inputs: {u: reflex.m}
 
 probes: [gait.p, cpg.mu, cpg.x1, cpg.x2, post.post1, post.post2, motor.psn.n10, motor.psn.n11,
          orient.u_L, orient.u_R, reflex.m]

@@ -80,39 +80,43 @@ blocks:
     params: {w_self: 0.99}       # [D] 0.99: time constant 100 ticks = 3.7 s ("for long")
     inputs: {x: feet_off.y}
 
-  # ---- does a leg told to stand find the ground? Per leg, the share of the stance the CPG
-  # commands (its CTr command held down by the swing gate) in which its foot touches nothing,
-  # over 3.7 s (w_self = 0.99 [D]: StanceContact's default, blocks/preprocessing.py); the share
-  # counts once a leg has stood a tenth of the window (s_min = 0.1 [D], the default). Walking on
-  # level floor every leg reads 0.15-0.25 (a foot lands a few ticks after its stance begins); a
-  # foot hanging in a hole 0.9-1.0. A change of grade under the stiff body lifts legs in pairs:
-  # both middle legs at the foot of a slope (0.7-0.96 each, for tens of seconds), the front and
-  # hind pairs at its crest (0.4-0.9)
+  # ---- does a leg told to stand find the ground? Per leg, the share of its settled stance (its
+  # CTr command held down by the swing gate for more than grace = 10 ticks [D], 0.37 s, the time
+  # a foot needs to come down) in which its foot touches nothing, over 3.7 s (w_self = 0.99 [D]);
+  # a leg counts once it has stood 30 % of the window (s_min = 0.3 [D]), so the legs the delay
+  # lines hold still for the first 4.7 s are not compared with walking ones; uneven leaves out a
+  # body rocking on a diagonal (rocking = true [D]). All StanceContact's defaults
+  # (blocks/preprocessing.py). Measured in the parcours (3 seeds): level floor walking 0-0.1 per
+  # leg; a foot hanging in a hole 0.9-1.0; a change of grade under the stiff body lifts legs in
+  # pairs: both middle legs at the foot of a slope (0.7-0.96 each, for tens of seconds), the
+  # front and hind pairs at a crest (0.4-0.9)
   stance:
     type: StanceContact
     inputs: {m: inputs.m, R1: fc1.y, R2: fc2.y, R3: fc3.y, L1: fc4.y, L2: fc5.y, L3: fc6.y}
 
-  # losing ground contact: one leg finds no ground where the other five do (the largest share
-  # minus the second largest). The parcours shows at most 0.3-0.45 outside its holes (grade
-  # changes lift pairs: both legs of a pair read alike), a foot hanging in a hole 0.7-0.9
+  # losing ground contact: one leg finds no ground where the other five do (single: the largest
+  # share minus the second largest). Outside holes the parcours reads at most 0.3-0.66 (95th
+  # percentile per segment; grade changes lift pairs, which read alike), a foot hanging in the
+  # trap's pit reaches 0.6 within 4-8 s
   losing_contact:
     type: ThresholdDetector
     params:
-      threshold: 0.6             # [D] 0.6: one leg lost more than 60 % of its stance more than any other
-      release: 0.3               # [D] 0.3: the leg stands again (a freed robot in chaos: below 0.3)
+      threshold: 0.6             # [D] 0.6: with 0.5 the parcours' crests gave 2-3 false episodes a run
+      release: 0.3               # [D] 0.3: the leg stands again
     inputs: {x: stance.single}
 
-  # ---- rough terrain, hole areas: left and right legs finding the ground differently (bumps and
-  # holes differ from side to side; Σ over the three segments of |lost_R − lost_L|) while the body
-  # lies level, or a shaking body. Level floor walking reads 0.1-0.2 (at most 0.6 in the turns of
-  # an escape), rough ground 0.6-0.75 (median; 0.15-1.5). At a change of grade the stiff body
-  # rocks on a diagonal and reads as much, but it is pitched: the foot of a 10° slope (4-10°),
-  # the first metre past one (the pitch's slow envelope below) and its crest (3-10°)
+  # ---- rough terrain, hole areas: left and right legs finding the ground differently in a way
+  # a rocking body does not explain (uneven: bumps and holes differ from side to side at random),
+  # while the body lies level, or a shaking body. Medians over a segment (3 parcours runs):
+  # level floor 0.05, rough ground 0.3-0.57, the foot of the 10° slope 0.15-0.48 (but pitched
+  # 4-10°: not level), the foot of the down slope 0.2-0.4, the foot of the 4° incline 0.25-0.35,
+  # where the middle legs hang and the detector fires as on rough ground (not told apart: the
+  # parcours' remaining false "rough terrain" episodes)
   uneven_contact:
     type: ThresholdDetector
     params:
-      threshold: 0.5             # [D] 0.5: below the median of rough ground (level floor: < 0.3)
-      release: 0.25              # [D] 0.25
+      threshold: 0.4             # [D] 0.4: with 0.5 the rough scenario held p = 8 only 75-91 % of
+      release: 0.2               # its time on rough ground; 0.2 [D]
     inputs: {x: stance.uneven}
   level_body:
     type: ThresholdDetector

@@ -149,7 +149,7 @@ PATTERNS = {
     "predator: something close behind": ({"IR7": 0.8}, 4),
     "rough: three feet in holes": ({"FC2": 0.0, "FC4": 0.0, "FC6": 0.0}, 8),
     "rough: shaking body": ({"GR": 1.0}, 8),
-    "losing ground contact": ({f"FC{k}": 0.0 for k in range(1, 7)}, 0),
+    "losing ground contact: one foot finds no ground": ({"FC1": 0.0}, 0),
     "upside-down: the period is kept": ({"UD": 1.0}, 9),
     "strong light and a predator: the predator wins": ({"LDR1": 0.9, "AW": 1.0}, 4),
 }

@@ -108,12 +108,16 @@ def _stance_contact(ctr, contact, w=0.9):
     m = np.zeros((len(ctr), 18))
     m[:, 1::3] = ctr
     inputs = {"m": m, **{leg: contact[:, k] for k, leg in enumerate(LEGS)}}
-    return run_block("StanceContact", {"w_self": w}, inputs)
+    return run_block("StanceContact", {"w_self": w, "s_min": 0.1}, inputs)
 
 
 def test_stance_contact_counts_only_the_stance_the_cpg_commands():
-    ticks = 200
-    ctr = np.where(np.arange(ticks)[:, None] % 4 < 2, -1.0, 0.5) * np.ones((1, 6))  # half stance
+    ticks = 570  # ends with the last tick of a stance
+    ctr = np.where(np.arange(ticks)[:, None] % 60 < 30, -1.0, 0.5) * np.ones((1, 6))  # 30 ticks of stance
+    on = np.ones((ticks, 6))
+    landing = np.where(np.arange(ticks)[:, None] % 60 < 8, -1.0, 1.0) * on  # each foot lands 8 ticks late
+    out = _stance_contact(ctr, landing)
+    assert np.abs(out["lost"][-1]).max() < 1e-12  # within the grace: walking, not lost contact
     on = np.ones((ticks, 6))
     off_in_swing = np.where(ctr < -0.5, 1.0, -1.0)  # lifted in every swing: walking, no lost contact
     out = _stance_contact(ctr, off_in_swing)
@@ -128,6 +132,13 @@ def test_stance_contact_counts_only_the_stance_the_cpg_commands():
     pair[:, [1, 4]] = -1.0  # both middle legs in the air: the foot of a slope under a stiff body
     out = _stance_contact(ctr, pair)
     assert abs(out["single"][-1]) < 1e-9 and abs(out["uneven"][-1]) < 1e-9
+    rocking = on.copy()
+    rocking[:, [0, 5]] = -1.0  # a stiff body on its corner legs rocks on the diagonal R1-L3: no rough ground
+    out = _stance_contact(ctr, rocking)
+    assert abs(out["uneven"][-1]) < 1e-9
+    rough = on.copy()
+    rough[:, [0, 2]] = -1.0  # the right front and hind feet find no ground, the left ones do
+    assert _stance_contact(ctr, rough)["uneven"][-1] == pytest.approx(2.0)
     held_up = ctr.copy()
     held_up[:, 0] = 0.5  # a leg never told to stand counts for nothing, whatever its foot reads
     out = _stance_contact(held_up, hanging)

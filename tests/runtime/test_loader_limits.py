@@ -514,24 +514,24 @@ def test_includes_of_includes_are_bounded_while_loading(tmp_path, monkeypatch):
 
 def test_parameters_that_constrain_each_other_are_set_together():
     g = Graph.load("preprocessing.yaml")
-    contradiction = "release = 2.7 must lie on the inactive side of threshold = 1.7"
+    contradiction = "release = 0.3 must lie on the inactive side of threshold = 0.2"
     with pytest.raises(ParameterError, match=contradiction):
-        g.set_param("losing_contact.threshold", 1.7)  # alone, it contradicts the old release
-    g.set_params({"losing_contact.threshold": 1.7, "losing_contact.release": 1.5})
-    assert g.nodes["losing_contact"].params["threshold"] == 1.7
+        g.set_param("losing_contact.threshold", 0.2)  # alone, it contradicts the old release
+    g.set_params({"losing_contact.threshold": 0.2, "losing_contact.release": 0.1})
+    assert g.nodes["losing_contact"].params["threshold"] == 0.2
     with pytest.raises(ParameterError):  # one bad override: nothing is set
-        g.set_params({"losing_contact.threshold": 3.2, "losing_contact.nope": 1})
-    assert g.nodes["losing_contact"].params["threshold"] == 1.7
+        g.set_params({"losing_contact.threshold": 0.7, "losing_contact.nope": 1})
+    assert g.nodes["losing_contact"].params["threshold"] == 0.2
 
 
 def test_set_options_of_one_block_are_checked_together(capsys):
     from cpgflow.runtime.cli import main
 
-    ok = ["--set", "pre.losing_contact.threshold=1.7", "--set", "pre.losing_contact.release=1.5"]
+    ok = ["--set", "pre.losing_contact.threshold=0.2", "--set", "pre.losing_contact.release=0.1"]
     assert main(["validate", "amos_wd06.yaml", *ok, "--quiet"]) == 0
     assert main(["validate", "amos_wd06.yaml", *ok[:2]]) == 2
     assert capsys.readouterr().err.startswith(
-        "command line: --set pre.losing_contact.threshold=1.7: block 'pre.losing_contact': "
+        "command line: --set pre.losing_contact.threshold=0.2: block 'pre.losing_contact': "
     )
 
 

@@ -46,14 +46,15 @@ def save_quietly(g: Graph, path: Path) -> str:
     return path.read_text()
 
 
-def params_to_edit(g: Graph, kind: type, prefix: str = ""):
+def params_to_edit(g: Graph, kind: type, prefix: str = "", own=None):
     """Parameters of type ``kind`` to edit, in file order, as ('block.param', value, set in this
     file): those the file of ``g`` sets, then those the files of its subgraphs set (an override),
-    then those its blocks leave at their defaults."""
+    then those its blocks leave at their defaults. ``own``: the blocks the file itself writes (a
+    variant's others come from its base file: an edit of one is an override, not that line)."""
     for name, node in g.nodes.items():
         for param, value in node.params.items():
             if type(value) is kind or (type(value) is list and value and type(value[0]) is kind):
-                yield prefix + f"{name}.{param}", value, not prefix
+                yield prefix + f"{name}.{param}", value, not prefix and (own is None or name in own)
     for name, node in g.nodes.items():
         if node.is_subgraph:
             for target, value, _ in params_to_edit(node.subgraph, kind, prefix + name + "."):
@@ -73,8 +74,8 @@ def bumped(value: Any) -> Any:
     return float(np.nextafter(value, np.inf)) if isinstance(value, float) else value + 1
 
 
-def edit_a_param(g: Graph) -> tuple[str, Any, Any, bool]:
-    for target, old, in_this_file in [*params_to_edit(g, float), *params_to_edit(g, int)]:
+def edit_a_param(g: Graph, own=None) -> tuple[str, Any, Any, bool]:
+    for target, old, in_this_file in [*params_to_edit(g, float, own=own), *params_to_edit(g, int, own=own)]:
         try:
             g.set_param(target, bumped(old))
         except ParameterError:
@@ -94,7 +95,7 @@ def assert_same_key_order(before: dict, after: dict):
 def test_editing_a_parameter_of_a_shipped_graph_changes_that_line_and_nothing_else(path, tmp_path):
     text = path.read_text()
     g = Graph.load(path)
-    target, old, new, in_this_file = edit_a_param(g)
+    target, old, new, in_this_file = edit_a_param(g, own=set(load_yaml(text, "a")[0].get("blocks") or {}))
     saved = save_quietly(g, tmp_path / path.name)
 
     assert set(comments(text)) <= set(comments(saved))
@@ -125,15 +126,15 @@ def test_the_controller_keeps_all_its_comments_through_an_override_of_a_member(t
     g = Graph.load("amos_wd06.yaml")
     g.set_param("pre.light_L.threshold", 0.08)
     saved = save_quietly(g, tmp_path / "edited.yaml")
-    assert (len(text.splitlines()), len(comments(text))) == (79, 31)
-    assert (len(saved.splitlines()), len(comments(saved))) == (80, 31)
+    assert (len(text.splitlines()), len(comments(text))) == (84, 35)
+    assert (len(saved.splitlines()), len(comments(saved))) == (85, 35)
     assert comments(saved) == comments(text)
     gone, added = changed_lines(text, saved)
     assert (gone, added) == ([], ["    params: {light_L.threshold: 0.08}"])
     assert (
         saved.index("graph: preprocessing.yaml")
         < saved.index("light_L.threshold")
-        < saved.index('{"*": inputs}        # every sensor it reads, by name')
+        < saved.index('{"*": inputs, m: m_last.y}   # every sensor it reads, by name; its own commands')
     )
     again = Graph.load(tmp_path / "edited.yaml")
     assert again.nodes["pre"].params == {"light_L.threshold": 0.08}

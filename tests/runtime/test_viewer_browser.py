@@ -66,7 +66,9 @@ def test_the_page_loads_with_no_console_errors_and_draws_the_closed_subgraphs(br
     assert browser.find_element(By.TAG_NAME, "body").get_attribute("data-rendered") == "1"
     subgraphs = {g.get_attribute("data-subgraph") for g in drawn(browser, "[data-subgraph]")}
     assert subgraphs == {"pre", "gait", "cpg", "post", "orient", "motor", "reflex"}
-    assert drawn(browser, "[data-block]") == [] and len(drawn(browser, "[data-terminal]")) == 21
+    # the one plain block at the top: the commands of the previous tick, fed back to pre
+    blocks = [b.get_attribute("data-block") for b in drawn(browser, "[data-block]")]
+    assert blocks == ["m_last"] and len(drawn(browser, "[data-terminal]")) == 21
     assert drawn(browser, "#legend svg [data-legend]")
     browser.save_screenshot(str(tmp_path / "loaded.png"))
 
@@ -74,11 +76,11 @@ def test_the_page_loads_with_no_console_errors_and_draws_the_closed_subgraphs(br
 def test_a_subgraph_opens_and_closes(viewer):
     viewer.find_element(By.CSS_SELECTOR, '[data-subgraph="pre"] [data-toggle="pre"]').click()
     assert drawn(viewer, '[data-cluster="pre"]') and not drawn(viewer, '[data-subgraph="pre"]')
-    assert len(drawn(viewer, "[data-block]")) == 39  # preprocessing's blocks
+    assert len(drawn(viewer, "[data-block]")) == 47 + 1  # preprocessing's blocks, and m_last
     # a wire from inside the opened subgraph to a closed one starts at the block's own port
     assert drawn(viewer, '[data-from="pre.upside_down.y"][data-to="gait.upside_down"]')
     viewer.find_element(By.CSS_SELECTOR, '[data-cluster="pre"] [data-toggle="pre"]').click()
-    assert drawn(viewer, '[data-subgraph="pre"]') and not drawn(viewer, "[data-block]")
+    assert drawn(viewer, '[data-subgraph="pre"]') and len(drawn(viewer, "[data-block]")) == 1
     assert errors(viewer) == []
 
 
@@ -98,6 +100,12 @@ def test_search_finds_a_block_inside_a_closed_subgraph_and_opens_it(viewer):
     assert errors(viewer) == []
 
 
+def _line(start: str) -> int:
+    """The line of graphs/preprocessing.yaml that is ``start`` (its block's entry)."""
+    lines = (ROOT / "graphs" / "preprocessing.yaml").read_text().splitlines()
+    return next(i for i, line in enumerate(lines, 1) if line == start)
+
+
 def test_a_click_on_a_block_shows_its_type_ports_parameters_comments_and_docs(viewer):
     viewer.find_element(By.CSS_SELECTOR, '[data-toggle="pre"]').click()
     viewer.find_element(By.CSS_SELECTOR, '[data-block="pre.up_slope"]').click()
@@ -106,7 +114,7 @@ def test_a_click_on_a_block_shows_its_type_ports_parameters_comments_and_docs(vi
         details.find_element(By.CSS_SELECTOR, ".type").text
         == "ThresholdDetector (cpgflow.blocks.preprocessing)"
     )
-    assert "graphs/preprocessing.yaml:142:3" in details.text
+    assert f"graphs/preprocessing.yaml:{_line('  up_slope:')}:3" in details.text
     tables = details.find_elements(By.TAG_NAME, "table")
     inputs, outputs, params = (
         [
@@ -121,7 +129,7 @@ def test_a_click_on_a_block_shows_its_type_ports_parameters_comments_and_docs(vi
     assert threshold == [
         "threshold",
         "0.12",
-        "graphs/preprocessing.yaml:145:7",
+        f"graphs/preprocessing.yaml:{_line('  up_slope:') + 3}:7",
         "[D] 0.12 rad = 6.9° nose up",
     ]
     assert "Schmitt trigger" in details.find_element(By.CSS_SELECTOR, "pre.doc").text
