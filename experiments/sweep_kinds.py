@@ -14,6 +14,8 @@ kinds, so they run on the same engine (``--scheduler``, ``--resume``).
 
 from __future__ import annotations
 
+import functools
+import hashlib
 import tempfile
 from collections.abc import Hashable, Sequence
 from pathlib import Path
@@ -29,8 +31,27 @@ class _Params(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
 
+@functools.lru_cache(maxsize=1)
+def _shipped_files_sha() -> str:
+    """The sha256 of every shipped graph and world file: a closed-loop run's result depends on the
+    controller's graph files (a detector's threshold) and the worlds, so a changed file gives new
+    row keys, and a rerun does not take an old row for this controller's (code changes are not
+    covered: each row carries the cpgflow version)."""
+    import cpgflow.graphs
+    from cpgflow.robots.worlds import WORLDS_DIR
+
+    h = hashlib.sha256()
+    for folder in (Path(cpgflow.graphs.__file__).parent, WORLDS_DIR):
+        for f in sorted(folder.glob("*.yaml")):
+            h.update(f.name.encode() + b"\0" + f.read_bytes() + b"\0")
+    return h.hexdigest()
+
+
 class _ClosedLoop(Kind):
     """A kind whose runs open pybullet worlds."""
+
+    def fingerprint(self, params: dict[str, Any]) -> str:
+        return _shipped_files_sha()
 
     def prepare(self) -> None:
         """Import pybullet without its build-time banner (one per worker otherwise, across the
