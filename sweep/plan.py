@@ -299,11 +299,13 @@ def _check_report(sweep: SweepFile, metrics: Sequence[str], columns: Sequence[st
             sweep.at("report", "rate"),
         )
     if rep.pair is not None:
-        if rep.pair not in columns:
-            raise SweepError(
-                f"report.pair: '{rep.pair}' is not an axis of the sweep" + did_you_mean(rep.pair, columns),
-                sweep.at("report", "pair"),
-            )
+        for i, a in enumerate([rep.pair] if isinstance(rep.pair, str) else rep.pair):
+            if a not in columns:
+                where = ("report", "pair") if isinstance(rep.pair, str) else ("report", "pair", i)
+                raise SweepError(
+                    f"report.pair: '{a}' is not an axis of the sweep" + did_you_mean(a, columns),
+                    sweep.at(*where),
+                )
         if len(rep.by) != 1 or rep.baseline is None:
             raise SweepError(
                 "report.pair needs exactly one 'by' axis and a 'baseline' value of it", sweep.at("report")

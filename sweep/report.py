@@ -75,16 +75,18 @@ def _label(group: dict[str, Any]) -> str:
 
 
 def paired(
-    rows: Sequence[dict[str, Any]], rate: str, by: str, pair: str, baseline: Any
+    rows: Sequence[dict[str, Any]], rate: str, by: str, pair: str | Sequence[str], baseline: Any
 ) -> dict[Any, tuple[int, int, float]]:
     """Each group of ``by`` against the ``baseline`` group over the runs with the same value of
-    ``pair`` (a seed): (pairs only the baseline had ``rate`` true, pairs only this group had,
-    the one-sided exact McNemar p of the baseline being the better)."""
+    ``pair`` (a seed; or of every axis of a list, such as the world and the seed): (pairs only
+    the baseline had ``rate`` true, pairs only this group had, the one-sided exact McNemar p of
+    the baseline being the better)."""
+    axes = [pair] if isinstance(pair, str) else list(pair)
     table: dict[Any, dict[Any, bool]] = {}
     for r in rows:
         t = _truth(r.get(rate)) if r.get("status") == "ok" else None
         if t is not None:
-            table.setdefault(r.get(by), {})[r.get(pair)] = t
+            table.setdefault(r.get(by), {})[tuple(r.get(a) for a in axes)] = t
     base = table.get(baseline, {})
     out = {}
     for g, runs in table.items():
@@ -176,7 +178,7 @@ def report(
     by: Sequence[str],
     out: Path,
     title: str = "",
-    pair: str | None = None,
+    pair: str | Sequence[str] | None = None,
     baseline: Any = None,
 ) -> list[Path]:
     """``results.png`` and ``summary.md`` in ``out``; with ``pair`` (an axis such as the seed)

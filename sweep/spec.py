@@ -179,7 +179,11 @@ class Report(_Strict):
     rate: str = Field(description="a metric that is true or false per run (e.g. escaped)")
     by: list[str] = Field(default_factory=list, description="axes whose values make the groups")
     title: str = ""
-    pair: str | None = Field(None, description="an axis pairing the runs (a seed): McNemar tests")
+    pair: str | list[str] | None = Field(
+        None,
+        description="the axis pairing the runs (a seed), or several (the world and the seed: runs pair "
+        "when all of them agree): McNemar tests",
+    )
     baseline: Any = Field(None, description="with pair: the group of the one 'by' axis the others face")
 
 

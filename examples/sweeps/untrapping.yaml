@@ -18,10 +18,10 @@ axes:                                  # seed by seed, every shape and controlle
   condition: [chaos, "4", "5", "6", "8", "9", lc8]
 metrics: [escaped, t_escape_s, t_leg_freed_s, chaos_s, fell, max_distance_m]
 report:                                # escape rates with 95 % intervals; McNemar against chaos
-                                       # (pooled over the shapes: `experiment untrapping` pairs
-                                       # each trial by shape and seed, per shape and pooled)
+                                       # over the trials of the same shape and seed (pooled over
+                                       # the shapes; `experiment untrapping` also per shape)
   rate: escaped
   by: [condition]
-  pair: seed
+  pair: [world, seed]
   baseline: chaos
   title: "Self-untrapping: escaped within 45 s, 3 hole shapes x 50 paired seeds"

@@ -12,16 +12,16 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cpgflow.experiments.closed_loop.paths import FC, PERIOD, POSE
+from cpgflow.experiments.closed_loop.paths import FC, FEET, PERIOD, POSE
 from cpgflow.experiments.scenarios import SCENARIOS
 from cpgflow.experiments.scenarios.model import Run
-from cpgflow.experiments.scenarios.paths import FEET_OFF, PORTS, REFLEX, ROBOT_UD, TARGETS
+from cpgflow.experiments.scenarios.paths import PORTS, REFLEX, ROBOT_UD, TARGETS
 from cpgflow.robots.worlds import load_world
 from cpgflow.runtime import Recording
 
 REFERENCE = json.loads((Path(__file__).parents[1] / "reference" / "scenario_checks.json").read_text("utf-8"))
 DT = 1 / 27
-SHAPES = {POSE: (4,), REFLEX: (18,), TARGETS: (19,)}
+SHAPES = {POSE: (4,), REFLEX: (18,), TARGETS: (19,), FEET: (6, 3)}
 
 
 def made_up_run(name: str, seconds: float | None = None, p: int = 5, **data) -> Run:
@@ -82,18 +82,28 @@ def test_default_needs_p9_and_ten_centimetres_forward():
     assert not _verdicts(made_up_run(name, p=5))["share of p = 9 after settling"]
 
 
-def test_losing_contact_reads_the_last_feet_off_value_and_the_chaos_onset():
+def test_losing_contact_reads_the_chaos_onset_and_when_the_caught_leg_left_the_pit():
+    """The trap's pit spans x 0.19-0.35, y -0.214..-0.054 (trap.yaml: centre (0.27, -0.134), 16 cm
+    square); R1's foot starts in it. Out of it for good at 60 s passes, at 60.1 s fails, never out
+    fails; chaos from 25 s passes, from 25.1 s fails."""
     name = "losing_contact"
     n = int(round(120.0 / DT))
-    for last, passed in ((2.0, True), (2.01, False)):
-        feet_off = np.zeros(n)
-        feet_off[-1] = last
-        v = _verdicts(made_up_run(name, **{FEET_OFF: feet_off}))
-        assert v["feet off the ground at the end (3.7 s mean)"] is passed
-    for onset_s, passed in ((15.0, True), (15.1, False)):
+
+    def feet(out_s: float | None) -> np.ndarray:
+        f = np.zeros((n, 6, 3))
+        f[:, :, 0] = -1.0  # every other foot far from the pit
+        f[:, 0, :2] = (0.27, -0.134)  # R1 over the pit ...
+        if out_s is not None:
+            f[int(round(out_s / DT)) :, 0, :2] = (0.40, -0.134)  # ... until it is out for good
+        return f
+
+    for out_s, passed in ((60.0, True), (60.1, False), (None, False)):
+        v = _verdicts(made_up_run(name, **{FEET: feet(out_s)}))
+        assert v["caught leg out of the pit for good after (s)"] is passed, out_s
+    for onset_s, passed in ((25.0, True), (25.1, False)):
         p = np.full(n, 5)
         p[int(round(onset_s / DT)) : int(round(onset_s / DT)) + 200] = 0
-        v = _verdicts(made_up_run(name, **{PERIOD: p}))
+        v = _verdicts(made_up_run(name, **{PERIOD: p, FEET: feet(30.0)}))
         assert v["control off (chaos) after (s)"] is passed, onset_s
         assert v["seconds of chaos"]  # 200 ticks = 7.4 s >= 3 s
 

@@ -370,6 +370,11 @@ def test_the_report_pairs_runs_by_seed_with_mcnemar(tmp_path):
     text = md.read_text()
     assert "| c = 5 | 3 | 10 | 0.300 | [0.108, 0.603] | 0 | 6 / 1 | 0.0625 |" in text
     assert "| c = chaos | 8 | 10 | 0.800 |" in text and "McNemar" in text
+    # two worlds with the same seeds: a run pairs with the one of its own world and seed only
+    two = [dict(r, w=w, e=r["e"] if w == "a" or r["c"] == "5" else True) for w in ("a", "b") for r in rows]
+    assert paired(two, "e", "c", ["w", "s"], "chaos") == {"5": (6 + 7, 1, mcnemar_p(13, 1))}
+    # the seed alone would pair a run of one world with one of the other
+    assert paired(two, "e", "c", "s", "chaos") != paired(two, "e", "c", ["w", "s"], "chaos")
 
 
 def test_the_text_chart_draws_the_rate_and_its_interval_to_scale():
