@@ -37,11 +37,11 @@ def _shipped_files_sha() -> str:
     controller's graph files (a detector's threshold) and the worlds, so a changed file gives new
     row keys, and a rerun does not take an old row for this controller's (code changes are not
     covered: each row carries the cpgflow version)."""
-    import cpgflow.graphs
     from cpgflow.robots.worlds import WORLDS_DIR
+    from cpgflow.runtime.plugins import graph_dirs
 
     h = hashlib.sha256()
-    for folder in (Path(cpgflow.graphs.__file__).parent, WORLDS_DIR):
+    for folder in (*graph_dirs(), WORLDS_DIR):
         for f in sorted(folder.glob("*.yaml")):
             h.update(f.name.encode() + b"\0" + f.read_bytes() + b"\0")
     return h.hexdigest()

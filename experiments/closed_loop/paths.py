@@ -80,12 +80,8 @@ def detector(name: str) -> str:
 
 
 PREDATOR = detector("predator")
-#: the detector of losing ground contact: on above ``threshold`` feet off (mean), off below ``release``
-LOSING_CONTACT_ON, LOSING_CONTACT_OFF = (f"{PRE}.losing_contact.{p}" for p in ("threshold", "release"))
 
-CONTROLLER = Paths(
-    "CONTROLLER", ports=(PERIOD, MU, MOTOR, PREDATOR), params=(LOSING_CONTACT_ON, LOSING_CONTACT_OFF)
-)
+CONTROLLER = Paths("CONTROLLER", ports=(PERIOD, MU, MOTOR, PREDATOR))
 
 # ----- the fixed gait selector (amos_wd06_closed_loop.yaml) -----------------------------------
 SELECTOR_BLOCK = "controller.gait.selector"
