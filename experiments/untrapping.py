@@ -383,14 +383,18 @@ def plot_figure(
 
 
 def pick_pair(rows: Sequence[dict[str, Any]], periodic: str) -> tuple[dict[str, Any], dict[str, Any]]:
-    """The trial with chaos that escaped in the median time (or the first one), with the same
-    hole and seed's trial of the ``periodic`` condition."""
-    chaos = [r for r in rows if r["condition"] == CHAOS]
-    escaped = sorted((r for r in chaos if r["escaped"]), key=lambda r: r["t_escape_s"])
-    pick = escaped[len(escaped) // 2] if escaped else chaos[0]
-    key = (pick["seed"], pick["world"])
-    other = next(r for r in rows if r["condition"] == periodic and (r["seed"], r["world"]) == key)
-    return pick, other
+    """Fig. 3D, E's pair: a trial of the shipped controller in which chaos ran and the robot
+    escaped, in the median time, with the same hole and seed's trial of the ``periodic``
+    condition; one whose periodic trial did not escape if there is one (the paper's figure), else
+    any such; else the median escape of the shipped controller, else its first trial."""
+    by_key = {(r["seed"], r["world"]): r for r in rows if r["condition"] == periodic}
+    chaos = [r for r in rows if r["condition"] == CHAOS and (r["seed"], r["world"]) in by_key]
+    escaped = [r for r in chaos if r["escaped"]]
+    with_chaos = [r for r in escaped if (r.get("chaos_s") or 0.0) > 0.0]
+    contrast = [r for r in with_chaos if not by_key[(r["seed"], r["world"])]["escaped"]]
+    group = sorted(contrast or with_chaos or escaped, key=lambda r: r["t_escape_s"])
+    pick = group[len(group) // 2] if group else chaos[0]
+    return pick, by_key[(pick["seed"], pick["world"])]
 
 
 # ----- the experiment ---------------------------------------------------------------------------

@@ -197,3 +197,30 @@ def test_the_experiment_writes_per_shape_rows_the_table_the_figure_and_a_summary
     assert summary.startswith("## Self-untrapping") and "untrapping.png" in summary and md in summary
     assert (out / "untrapping.png").stat().st_size > 10_000
     assert {p.name for p in (out / "worlds").glob("*.yaml")} == {"trap_seed1.yaml", "trap_slot_seed1.yaml"}
+
+
+def test_the_figure_shows_a_trial_in_which_chaos_ran_and_escaped_where_the_periodic_gait_did_not():
+    from cpgflow.experiments.untrapping import pick_pair
+
+    def row(condition, seed, escaped, chaos_s=0.0, t=30.0):
+        return {
+            "condition": condition,
+            "seed": seed,
+            "world": "trap",
+            "escaped": escaped,
+            "chaos_s": chaos_s,
+            "t_escape_s": t if escaped else None,
+        }
+
+    rows = [
+        row("chaos", 1, True, chaos_s=0.0, t=20.0),  # escaped by walking: chaos never ran
+        row("chaos", 2, True, chaos_s=5.0, t=35.0),  # chaos ran, and the tetrapod failed here
+        row("chaos", 3, True, chaos_s=4.0, t=25.0),  # chaos ran, but the tetrapod escaped too
+        row("5", 1, False),
+        row("5", 2, False),
+        row("5", 3, True),
+    ]
+    d, e = pick_pair(rows, "5")
+    assert (d["seed"], d["condition"], e["seed"], e["condition"]) == (2, "chaos", 2, "5")
+    rows[3]["escaped"] = True  # no contrast left: the median of the trials in which chaos ran
+    assert pick_pair(rows, "5")[0]["seed"] in (2, 3)
