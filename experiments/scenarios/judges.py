@@ -151,9 +151,7 @@ def judge_rough(run: Run, t=ROUGH):
 TRAP = dict(max_onset_s=25.0, min_chaos_s=3.0, max_freed_s=60.0, last_s=15.0, min_periodic_share=0.9)
 
 
-@scenario(
-    "losing_contact", "Losing ground contact", "trap", 120.0, "chaos (control off), self-untrapping"
-)
+@scenario("losing_contact", "Losing ground contact", "trap", 120.0, "chaos (control off), self-untrapping")
 def judge_losing_contact(run: Run, t=TRAP):
     """A leg in a hole (paper Fig. 3D, E): the right front foot starts hanging in a square pit
     without ground contact (``robots/worlds/trap.yaml``). The leg told to stand finds no ground
@@ -168,8 +166,12 @@ def judge_losing_contact(run: Run, t=TRAP):
     return [
         Check("control off (chaos) after (s)", onset, "<=", t["max_onset_s"]),
         Check("seconds of chaos", chaos.sum() * run.dt, ">=", t["min_chaos_s"]),
-        Check("caught leg out of the pit for good after (s)", float("nan") if freed is None else freed, "<=",
-              t["max_freed_s"]),
+        Check(
+            "caught leg out of the pit for good after (s)",
+            float("nan") if freed is None else freed,
+            "<=",
+            t["max_freed_s"],
+        ),
         Check(
             f"share of periodic gaits in the last {t['last_s']:g} s",
             share(walking(run.p[last])),
