@@ -52,7 +52,7 @@ from cpgflow.runtime import parse_set
 from cpgflow.runtime.commands import add_set
 from cpgflow.runtime.errors import CpgflowError
 from cpgflow.runtime.files import write_atomic, write_csv
-from cpgflow.sweep.report import mcnemar_p, wilson
+from cpgflow.sweep.report import paired, wilson
 
 from .closed_loop.graph import closed_loop_graph, simulate
 from .closed_loop.metrics import FALL_TILT_DEG, GAIT_NAMES, contacts, falls
@@ -231,14 +231,6 @@ def _median(xs: Sequence[float]) -> float | None:
     return float(np.median(xs)) if len(xs) else None
 
 
-def _paired(chaos: dict, rs: Sequence[dict[str, Any]], what) -> tuple[int, int, float]:
-    """(pairs only chaos had ``what``, pairs only this condition had, one-sided McNemar p)."""
-    pairs = [(chaos[k], what(r)) for r in rs if (k := (r["world"], r["seed"])) in chaos]
-    b = sum(1 for x, y in pairs if x and not y)
-    d = sum(1 for x, y in pairs if y and not x)
-    return b, d, mcnemar_p(b, d)
-
-
 def table(rows: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
     """Per shape (world) and condition, then per condition pooled over the shapes (world
     ``POOLED``): escapes/seeds with the 95 % Wilson interval, the median time to escape and to
@@ -247,14 +239,21 @@ def table(rows: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
     only this condition escaped, and the one-sided exact McNemar p of chaos escaping more often;
     the same for freeing the leg (``freed_*``: the paper's Fig. 3E claim, and the comparison a
     slow gait's speed does not decide)."""
-    rows = [dict(r, world=r.get("world", WORLD)) for r in rows]
+    # finished trials (run_trials raises on a failed one), with "leg freed" as a true/false metric
+    # for the sweep's paired comparison
+    rows = [
+        dict(r, world=r.get("world", WORLD), status="ok", freed=r["t_leg_freed_s"] is not None) for r in rows
+    ]
     worlds = list(dict.fromkeys(r["world"] for r in rows))
     groups = [(w, [r for r in rows if r["world"] == w]) for w in worlds]
     if len(worlds) > 1:
         groups.append((POOLED, rows))
     out = []
     for world, rs_w in groups:
-        chaos = {(r["world"], r["seed"]): r for r in rs_w if r["condition"] == CHAOS}
+        has_chaos = any(r["condition"] == CHAOS for r in rs_w)
+        vs_escaped, vs_freed = (
+            paired(rs_w, m, "condition", ["world", "seed"], CHAOS) for m in ("escaped", "freed")
+        )
         for c in dict.fromkeys(r["condition"] for r in rs_w):
             rs = [r for r in rs_w if r["condition"] == c]
             esc = [r["t_escape_s"] for r in rs if r["escaped"]]
@@ -279,11 +278,10 @@ def table(rows: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
                 "freed_this_only": None,
                 "freed_p_chaos_better": None,
             }
-            if c != CHAOS and chaos:
-                b, d, p = _paired({k: r["escaped"] for k, r in chaos.items()}, rs, lambda r: r["escaped"])
+            if c != CHAOS and has_chaos:
+                b, d, p = vs_escaped[c]
                 row.update(chaos_only=b, this_only=d, p_chaos_better=p)
-                chaos_freed = {k: r["t_leg_freed_s"] is not None for k, r in chaos.items()}
-                b, d, p = _paired(chaos_freed, rs, lambda r: r["t_leg_freed_s"] is not None)
+                b, d, p = vs_freed[c]
                 row.update(freed_chaos_only=b, freed_this_only=d, freed_p_chaos_better=p)
             out.append(row)
     return out

@@ -22,14 +22,13 @@ from cpgflow.experiments.untrapping import (
     TrapError,
     condition_sets,
     escape_times,
-    mcnemar_p,
     table,
 )
 from cpgflow.robots.model import HexapodParams
 from cpgflow.robots.worlds import load_world
 from cpgflow.runtime.cli import main
 from cpgflow.runtime.recording import Recording
-from cpgflow.sweep.report import wilson
+from cpgflow.sweep.report import mcnemar_p, wilson
 
 DT = 0.1
 
