@@ -91,10 +91,10 @@ BUGS = (
         "settle_s=8.0, min_share=0.5,",
     ),
     (
-        "judge loosened: trap feet-off threshold ignored",
+        "judge loosened: the caught leg's time to leave the pit ignored",
         "experiments/scenarios/judges.py",
-        '            "<=",\n            t["max_feet_off"],',
-        '            "<=",\n            t["max_feet_off"] + 1.0,',
+        '            "<=",\n            t["max_freed_s"],',
+        '            "<=",\n            t["max_freed_s"] + 60.0,',
     ),
     (
         "judge loosened: default share counted from the start",
