@@ -52,7 +52,7 @@ from .cli import add_arguments, main
 from .events import ObstacleWatch, turn_back, turn_over
 from .groundtruth import CAUSE_OF, causes, judge
 from .model import SCENARIOS, Check, Event, Run, Scenario, get, rounded, scenario, share
-from .paths import EXTRA_PROBES, FEET_OFF, FLAGS, REFLEX, REFLEX_BLOCK, U_L, U_R, flag_key
+from .paths import EXTRA_PROBES, FLAGS, REFLEX, REFLEX_BLOCK, U_L, U_R, flag_key
 from .plots import behaviour_trajectory_axes, period_flags_axes, plot_run
 from .runner import run_scenario, verdict
 
@@ -60,7 +60,6 @@ __all__ = [
     "BEHAVIOURS",
     "CAUSE_OF",
     "EXTRA_PROBES",
-    "FEET_OFF",
     "FLAGS",
     "REFLEX",
     "REFLEX_BLOCK",

@@ -19,7 +19,6 @@ from ..closed_loop.paths import (
     MOTOR,
     PERIOD,
     POSE,
-    PRE,
     ROBOT_BLOCK,
     TARGETS,
     UPSIDE_DOWN,
@@ -33,7 +32,6 @@ REFLEX = MOTOR  # the 18 motor commands after the reflex
 REFLEX_BLOCK = "controller.reflex.reflex"
 POSTURE = f"{REFLEX_BLOCK}.posture"  # what the reflex holds while upside-down
 U_L, U_R = "controller.orient.u_L", "controller.orient.u_R"  # the orienting unit's steering
-FEET_OFF = f"{PRE}.feet_off_slow.y"  # feet off the ground, 3.7 s mean
 #: the detector flags of preprocessing.yaml: Table 1's stimuli, by name
 FLAGS = STIMULI
 
@@ -44,7 +42,7 @@ flag_key = detector
 
 #: every output the scenarios read from a recording (the feet: their ground truth's pits and
 #: turning over, experiments/scenarios/groundtruth.py)
-PORTS = (PERIOD, POSE, FEET, *FC, ROBOT_UD, TARGETS, REFLEX, U_L, U_R, FEET_OFF, *map(flag_key, FLAGS))
+PORTS = (PERIOD, POSE, FEET, *FC, ROBOT_UD, TARGETS, REFLEX, U_L, U_R, *map(flag_key, FLAGS))
 #: every parameter they read
 PARAMS = (POSTURE,)
 #: recorded besides the graph's own probes: all the scenarios read, whatever the graph files probe
