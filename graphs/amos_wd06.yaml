@@ -68,7 +68,7 @@ blocks:
     inputs: {x1: cpg.x1, x2: cpg.x2, p: gait.p}
   orient:
     graph: orienting.yaml
-    inputs: {"*": inputs}        # IR1..IR4, LDR1, LDR2, by name
+    inputs: {"*": inputs, ahead: pre.ir_ahead}   # IR1..IR4, LDR1, LDR2 by name; ahead: not at the ground
   motor:
     graph: motor_control.yaml
     inputs: {c_A: post.post1, c_B: post.post2, u_L: orient.u_L, u_R: orient.u_R}

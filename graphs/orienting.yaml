@@ -17,6 +17,7 @@ inputs:
   IR4: {doc: "proximity at the right front leg, 0..1"}
   LDR1: {doc: "light front left, 0..1"}
   LDR2: {doc: "light front right, 0..1"}
+  ahead: {default: 1.0, doc: "1 while the front IRs look ahead, 0 while the body's nose dips at the ground (preprocessing.yaml ir_ahead)"}
 
 outputs:
   u_L: orient.u_L
@@ -24,10 +25,15 @@ outputs:
 
 blocks:
   # [D] every raw IR reading (in_range: SensorScale's default, 0..1) onto −1..1: 0 = nothing sensed -> −1
-  ir1_s: {type: SensorScale, params: {out_range: [-1, 1]}, inputs: {x: inputs.IR1}}
-  ir2_s: {type: SensorScale, params: {out_range: [-1, 1]}, inputs: {x: inputs.IR2}}
-  ir3_s: {type: SensorScale, params: {out_range: [-1, 1]}, inputs: {x: inputs.IR3}}
-  ir4_s: {type: SensorScale, params: {out_range: [-1, 1]}, inputs: {x: inputs.IR4}}
+  # a front IR that looks at the ground reads nothing (0): the ground is no obstacle
+  ir1_g: {type: Product, inputs: {in0: inputs.IR1, in1: inputs.ahead}}
+  ir2_g: {type: Product, inputs: {in0: inputs.IR2, in1: inputs.ahead}}
+  ir3_g: {type: Product, inputs: {in0: inputs.IR3, in1: inputs.ahead}}
+  ir4_g: {type: Product, inputs: {in0: inputs.IR4, in1: inputs.ahead}}
+  ir1_s: {type: SensorScale, params: {out_range: [-1, 1]}, inputs: {x: ir1_g.y}}
+  ir2_s: {type: SensorScale, params: {out_range: [-1, 1]}, inputs: {x: ir2_g.y}}
+  ir3_s: {type: SensorScale, params: {out_range: [-1, 1]}, inputs: {x: ir3_g.y}}
+  ir4_s: {type: SensorScale, params: {out_range: [-1, 1]}, inputs: {x: ir4_g.y}}
   # [D] light 0..0.12 (0..60 lx) onto −1..1: a side counts as lit above 30 lx, the level at which
   # the gait selector sees light (preprocessing.yaml light_L), and is fully lit from 45 lx on
   ldr1_s: {type: SensorScale, params: {in_range: [0, 0.12], out_range: [-1, 1]}, inputs: {x: inputs.LDR1}}

@@ -44,6 +44,7 @@ outputs:
   down_slope: down_slope.y
   rough: rough.y
   level_floor: level_floor.y
+  ir_ahead: ir_ahead.y    # 1 while the front IRs look ahead, 0 while the nose dips at the ground
   pitch: pitch.y          # filtered pitch, rad (the learning neuron's slope sensor)
   gyro: gyro.y            # tilt-rate envelope, rad/s (the learning neuron's gyro sensor)
 
@@ -63,22 +64,6 @@ blocks:
   fc4: {type: HysteresisNeuron, inputs: {s: fc4_s.y}}
   fc5: {type: HysteresisNeuron, inputs: {s: fc5_s.y}}
   fc6: {type: HysteresisNeuron, inputs: {s: fc6_s.y}}
-
-  # feet off the ground: Σ (1 − y_k)/2 = 3 − ½·Σ y_k, from 0 (all down) to 6 (all off)
-  three: {type: Constant, params: {value: 3.0}}
-  feet_off:
-    type: Sum
-    params: {n: 7, weights: [-0.5, -0.5, -0.5, -0.5, -0.5, -0.5, 1.0]}
-    inputs: {in0: fc1.y, in1: fc2.y, in2: fc3.y, in3: fc4.y, in4: fc5.y, in5: fc6.y, in6: three.y}
-
-  # Feet off the ground over the last seconds, a count no detector reads any more (the scenarios
-  # record it): it cannot tell one caught leg (1.8-2.0 feet off) from walking at the foot of a
-  # slope (2.1-3.1) or rough ground (1.7-2.5), so the detectors below read which legs, told to
-  # stand, find no ground (stance)
-  feet_off_slow:
-    type: LowPassNeuron
-    params: {w_self: 0.99}       # [D] 0.99: time constant 100 ticks = 3.7 s ("for long")
-    inputs: {x: feet_off.y}
 
   # ---- does a leg told to stand find the ground? Per leg, the share of its settled stance (its
   # CTr command held down by the swing gate for more than grace = 10 ticks [D], 0.37 s, the time
@@ -260,6 +245,27 @@ blocks:
   behind_level:
     type: Product
     inputs: {in0: behind.y, in1: rear_level.y}
+  # the front IRs (orienting.yaml) look ahead and level: with the nose down more than the slope
+  # explains, or steeper than any slope of the parcours (the body fallen nose-first into a hole of
+  # rough ground, 20-27°), they see the ground ahead as an obstacle
+  front_level:
+    type: ThresholdDetector
+    params:
+      threshold: -0.08           # [D] as rear_level, nose down: trusted again above −0.08 rad,
+      release: -0.1              # no more below −0.1 rad (5.7°) under the slope's pitch
+      initial: true
+    inputs: {x: rearing.y}
+  not_diving:
+    type: ThresholdDetector
+    params:
+      threshold: -0.24           # [D] −0.26 rad = 15° nose down, steeper than the 10° down slope is
+      release: -0.26             # walked (pitch −0.16 to −0.2, for 0.2 s −0.275 at its crest); a
+      initial: true              # front foot in a hole of rough ground: −0.35 to −0.5 for tens of
+                                 # seconds (parcours, seed 0). Trusted again above −0.24 rad
+    inputs: {x: pitch.y}
+  ir_ahead:
+    type: Product
+    inputs: {in0: front_level.y, in1: not_diving.y}
   threat:
     type: Sum
     inputs: {in0: aw.y, in1: behind_level.y}
@@ -282,4 +288,4 @@ blocks:
 
 # the detector flags, for recordings (the scenarios read the behaviour from them)
 probes: [upside_down.y, losing_contact.y, predator.y, strong_light.y, light.y, up_slope.y,
-         down_slope.y, rough.y, level_floor.y, feet_off_slow.y]
+         down_slope.y, rough.y, level_floor.y]

@@ -61,7 +61,7 @@ def needs_its_flag(stimulus: str) -> bool:
     """Whether a stimulus' behaviour is shown only while its detector is on, not from its period
     alone: one with no period of its own (upside-down), the light's, and one whose period a
     lower-ranked stimulus shares (predator and light p = 4; upward slope and rough ground p = 8:
-    the feet-off detectors see the foot of a slope as rough ground, so p = 8 alone is the fast
+    the contact detectors can see the foot of a slope as rough ground, so p = 8 alone is the fast
     wave on rough terrain)."""
     period = TABLE_1[stimulus]
     below = PRIORITY[PRIORITY.index(stimulus) + 1 :]

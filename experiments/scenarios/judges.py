@@ -73,7 +73,7 @@ def _segment_x(world, index: int) -> tuple[float, float]:
 
 
 #: the feet reach 0.15 m behind the base and 0.3 m ahead of it: the robot stands wholly on a
-#: segment while its base is this far inside it, its hind feet 10 cm in (the feet-off detectors
+#: segment while its base is this far inside it, its hind feet 10 cm in (the contact detectors
 #: need a few seconds to forget the transition)
 HIND_REACH, FRONT_REACH = 0.25, 0.3
 
@@ -92,7 +92,7 @@ SLOPE = dict(min_share=0.9, min_seconds_on=20.0, min_height_m=0.03)
 )
 def judge_up_slope(run: Run, t=SLOPE):
     """Walking onto a 10° upward slope: while the robot stands wholly on the slope the period is 8,
-    and it climbs. (At the foot of the slope the middle legs hang in the air: the feet-off
+    and it climbs. (At the foot of the slope the middle legs hang in the air: the contact
     detectors see rough ground, which also gives p = 8.)"""
     p = TABLE_1["up_slope"]
     on = _wholly_on(run, 1)
@@ -115,7 +115,7 @@ def judge_up_slope(run: Run, t=SLOPE):
 def judge_down_slope(run: Run, t=SLOPE):
     """Walking down a 10° slope: while the robot stands wholly on the slope the period is 6, and
     it walks down. (At the crest the front and hind legs hang in the air: rough ground for the
-    feet-off detectors, or for a few seconds even lost ground contact.)"""
+    contact detectors, or for a few seconds even lost ground contact.)"""
     p = TABLE_1["down_slope"]
     on = _wholly_on(run, 1)
     z = run.pose[:, 2]

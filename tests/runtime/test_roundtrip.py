@@ -160,10 +160,12 @@ def test_removing_a_block_removes_its_entry_and_its_wires(tmp_path):
     assert gone[:3] == [
         "  orient:",
         "    graph: orienting.yaml",
-        '    inputs: {"*": inputs}        # IR1..IR4, LDR1, LDR2, by name',
+        '    inputs: {"*": inputs, ahead: pre.ir_ahead}   '
+        "# IR1..IR4, LDR1, LDR2 by name; ahead: not at the ground",
     ]
     assert added == ["    inputs: {c_A: post.post1, c_B: post.post2}", "         reflex.m]"]
-    assert set(comments(text)) - set(comments(saved)) == {"# IR1..IR4, LDR1, LDR2, by name"}
+    gone_comment = "# IR1..IR4, LDR1, LDR2 by name; ahead: not at the ground"
+    assert set(comments(text)) - set(comments(saved)) == {gone_comment}
     data = load_yaml(saved, "x")[0]
     assert "orient" not in data["blocks"] and list(data["blocks"]) == [
         b for b in load_yaml(text, "y")[0]["blocks"] if b != "orient"
@@ -246,14 +248,17 @@ def test_floats_survive_a_round_trip_edit_to_the_last_bit(tmp_path):
     awkward = [0.1 + 0.2, 1 / 3, float(np.nextafter(1.0, 2.0)), 1e-300, 5e-324, 1.7976931348623157e308]
     g = Graph.load("preprocessing.yaml")
     g.set_param("light_L.threshold", 2 / 3)
-    g.set_param("feet_off.weights", awkward + [-2 / 7])
-    g.set_param("three.value", -1e22)
+    g.set_param("rearing.weights", awkward[:2])
+    g.set_param("light.weights", awkward[2:4])
+    g.set_param("strong_light.weights", awkward[4:])
+    g.set_param("light_R.release", -1e22)
     g.dt = 1 / 27
     save_quietly(g, tmp_path / "bits.yaml")
     again = Graph.load(tmp_path / "bits.yaml")
     assert again.nodes["light_L"].params["threshold"] == 2 / 3
-    assert again.nodes["feet_off"].params["weights"] == awkward + [-2 / 7]
-    assert again.nodes["three"].params["value"] == -1e22
+    sums = ("rearing", "light", "strong_light")
+    assert [w for n in sums for w in again.nodes[n].params["weights"]] == awkward
+    assert again.nodes["light_R"].params["release"] == -1e22
     assert again.dt == 1 / 27 and again.to_dict() == g.to_dict()
 
 
