@@ -33,10 +33,12 @@ class _Params(BaseModel):
 
 @functools.lru_cache(maxsize=1)
 def _shipped_files_sha() -> str:
-    """The sha256 of every shipped graph and world file: a closed-loop run's result depends on the
-    controller's graph files (a detector's threshold) and the worlds, so a changed file gives new
-    row keys, and a rerun does not take an old row for this controller's (code changes are not
-    covered: each row carries the cpgflow version)."""
+    """The sha256 of every shipped graph and world file and of the robot model's parameters: a
+    closed-loop run's result depends on the controller's graph files (a detector's threshold), the
+    worlds and the robot (a servo's gain), so a change to any gives new row keys, and a rerun does
+    not take an old row for this controller's (other code changes are not covered: each row
+    carries the cpgflow version)."""
+    from cpgflow.robots.model import HexapodParams
     from cpgflow.robots.worlds import WORLDS_DIR
     from cpgflow.runtime.plugins import graph_dirs
 
@@ -44,6 +46,7 @@ def _shipped_files_sha() -> str:
     for folder in (*graph_dirs(), WORLDS_DIR):
         for f in sorted(folder.glob("*.yaml")):
             h.update(f.name.encode() + b"\0" + f.read_bytes() + b"\0")
+    h.update(HexapodParams().model_dump_json().encode())
     return h.hexdigest()
 
 

@@ -92,11 +92,11 @@ blocks:
 
   # ---- rough terrain, hole areas: left and right legs finding the ground differently in a way
   # a rocking body does not explain (uneven: bumps and holes differ from side to side at random),
-  # while the body lies level, or a shaking body. Medians over a segment (3 parcours runs):
-  # level floor 0.05, rough ground 0.3-0.57, the foot of the 10° slope 0.15-0.48 (but pitched
-  # 4-10°: not level), the foot of the down slope 0.2-0.4, the foot of the 4° incline 0.25-0.35,
-  # where the middle legs hang and the detector fires as on rough ground (not told apart: the
-  # parcours' remaining false "rough terrain" episodes)
+  # while the body lies level, or a shaking body. Medians over a segment (6 parcours runs):
+  # level floor 0.05-0.07, rough ground 0.34-0.74, the foot of the 10° slope 0.17-0.41 (but
+  # pitched 4-10°: not level), the foot of the down slope 0.11-0.35, the foot of the 4° incline
+  # 0.07-0.12 (never above 0.4: the compliant backbone, robots/model.py, lets the front segment
+  # follow the grade; with a stiff one the middle legs hung there, 0.25-0.35, and read as rough)
   uneven_contact:
     type: ThresholdDetector
     params:

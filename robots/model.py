@@ -171,7 +171,15 @@ class HexapodParams(_Model):
         "instead of the stiffer 0.3's 14 ms: compliant legs share the load, and the closed-loop "
         "tetrapod walks 40 % faster (`cpgflow experiment gaits`)",
     )
-    backbone_servo: Servo = Servo(force=5.0, velocity=3.0)
+    backbone_servo: Servo = Field(
+        Servo(force=5.0, velocity=3.0, kp=0.02),
+        description="the backbone servo, held at its target [D]: position gain 0.02, compliant as a "
+        "held servo is (the front segment gives by about a degree under the load of a stride, "
+        "±0.7-1.3°, where 0.3 held it within ±0.2°). With the stiff 0.3 the body bridged the "
+        "foot of the parcours' 4° incline on its front and hind legs, the middle legs hung 3-4 mm "
+        "above the ground, and the contact detectors read rough ground there in every seed "
+        "(6 seeds: 13 such episodes; with 0.02 none)",
+    )
     #: joint limits, degrees (the URDF limits; targets are clipped to them)
     tc_limit: tuple[float, float] = (-60.0, 60.0)
     ctr_limit: tuple[float, float] = (-70.0, 80.0)

@@ -82,6 +82,25 @@ def test_the_slope_is_energy_hungry_and_the_rule_names_a_gait_that_climbs_it_at_
     assert order.index(predicted) > 0  # so there is a band before it to learn from
 
 
+#: how far a gait's 20 s mean current on the slope strays from its whole-run mean within one run
+#: (A): the learning error averages over 20 s, so a gait this close to the dead zone's upper edge
+#: can read as above it for a window and be passed over (measured: the tetrapod's 20 s means
+#: 1.65-1.78 A about its 1.70 A, sd 0.027, with the edge at 1.72 A)
+SPREAD = 0.06
+
+
+def settling_gaits(currents) -> set[int]:
+    """The gaits slope learning may settle at: the rule's, and the next one of the map as well when
+    the rule's lies within SPREAD of the dead zone's upper edge and the next one within the zone."""
+    I_d, I_a, theta, predicted = currents
+    order = L.learner_map(L.SLOPE)[1]
+    gaits = {predicted}
+    later = order[order.index(predicted) + 1 :]
+    if I_d + theta - I_a[predicted] < SPREAD and later and abs(I_a[later[0]] - I_d) < theta:
+        gaits.add(later[0])
+    return gaits
+
+
 @pytest.fixture(scope="module")
 def slope(tmp_path_factory, currents):
     """Experiment 1 from ω_IM just below the top of the band before the predicted gait (the full
@@ -110,16 +129,17 @@ def test_on_the_slope_only_the_slope_weight_grows_until_the_predicted_gait_has_z
     p = rec[PERIOD][:, 0]
     assert set(p[on]) >= {before, predicted}  # stepping through the map ...
     done = rec.time >= res["t_converged"]
-    assert np.all(p[done & on] == predicted)  # ... to the gait the rule predicts, and staying there
+    settled = set(p[done & on])
+    assert len(settled) == 1 and settled <= settling_gaits(currents), (settled, currents)  # ... to the
+    # gait the rule predicts (or, at the dead zone's edge, the next one), and staying there
     assert np.all(rec[ERROR][done & on, 0] == 0.0)
 
 
 @pytest.mark.slow
 def test_the_stored_slope_weights_select_the_learned_gait_at_once(slope, currents):
     task, res, _, _ = slope
-    predicted = currents[3]
     o = L.outcome(task, res["rec1"], res["rec2"], res["t_converged"], res["w1"], res["w2"])
-    assert o["learned_period"] == predicted
+    assert o["learned_period"] in settling_gaits(currents), (o, currents)
     assert o["reload_selects_at_once"], o  # the learned gait from the tick the slope is sensed
     assert o["reload_sensor_on_s"] is not None and o["reload_sensor_on_s"] < 60
     # without further learning: the climb onto the soil, still in the error's 20 s mean for the

@@ -89,5 +89,6 @@ def test_a_robot_turned_over_reads_at_the_edges_of_the_ranges_and_stays_inside()
     obs = np.array([env.step(env.action_space.sample())[0] for _ in range(40)])
     names = env.unwrapped.observation_names
     assert all(env.observation_space.contains(o) for o in obs)
-    assert obs[-1, names.index("UD")] == 1.0 and obs[-1, names.index("IM[1]")] > 3.0
+    roll = obs[-1, names.index("IM[1]")]  # ±π upside down: the sign is the side it fell to
+    assert obs[-1, names.index("UD")] == 1.0 and abs(roll) > 3.0
     env.close()
