@@ -48,10 +48,10 @@ GIFS = (
     (
         "untrapping.gif",
         "Self-untrapping in the world `trap`: the right front foot hangs in a pit; losing ground contact "
-        "turns the control off (chaos) at 7.2 s, the fast wave takes over at 8.9 s and the leg is out of "
-        "the pit at 10.3 s (5–15 s, real speed)",
+        "turns the control off (chaos) at 4.2 s, the fast wave takes over at 8.5 s and the leg is out of "
+        "the pit at 11.7 s (3–15 s, real speed)",
         "cpgflow run --world trap --seconds 30 --out runs/trap && cpgflow render runs/trap "
-        "--gif --video-size 320x180 --video-fps 8 --start 5 --end 15",
+        "--gif --video-size 320x180 --video-fps 8 --start 3 --end 15",
     ),
 )
 

@@ -531,8 +531,9 @@ def summary_md(args: argparse.Namespace, md: str, figure: bool) -> str:
         f"every forced periodic gait and the switch to the fast wave (lc8), no other parameter set; "
         f"{args.seeds} paired seeds per hole (sensor noise and a start offset of ±{1000 * JITTER_M:.0f} mm, "
         f"±{JITTER_DEG:g}°), {args.seconds:.0f} s each. Escaped: the leg freed and the base more than "
-        f"{AWAY_M:.2f} m from the hole, beyond any foot's reach; a slow gait (p = 8: 0.9 cm/s, p = 9: "
-        "0.5 cm/s on level floor) cannot walk that far in a trial, so read its 'leg freed' column.\n\n"
+        f"{AWAY_M:.2f} m from the hole, beyond any foot's reach; a slow gait (p = 8, 9: under 1 cm/s on "
+        "level floor, `cpgflow experiment gaits`) cannot walk that far in a trial, so read its 'leg "
+        "freed' column.\n\n"
         + md
         + (
             "\n![foot contacts with chaos and with a periodic gait; escape rates](untrapping.png)\n\n"
