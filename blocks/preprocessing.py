@@ -16,6 +16,10 @@ from cpgflow.runtime import Block, In, Out, State, register
 
 from .motor import CTR, LEGS
 
+#: the end pairs of legs, R1..L3 order (LEGS): the front and the hind pair
+FRONT = np.array([leg[1] == "1" for leg in LEGS])
+HIND = np.array([leg[1] == "3" for leg in LEGS])
+
 
 @register
 class SensorScale(Block):
@@ -191,14 +195,21 @@ class StanceContact(Block):
     - ``single``: the largest share minus the second largest — one leg finds no ground where the
       other five do: that foot hangs in a hole. A change of the ground's grade under the stiff
       body lifts legs in pairs instead (the middle pair at the foot of a slope, the front and hind
-      pairs at a crest), which leaves ``single`` low.
+      pairs at a crest), which leaves ``single`` low. One grade change lifts a single leg: a crest
+      ahead of a body pitched nose up (it climbs: the ground falls away under a front leg) or
+      behind one pitched nose down (a hind leg). So ``single`` is 0 while the leg with the largest
+      share is a front leg and ``grade`` (the body's pitch, nose up +) is above ``crest``, or a
+      hind leg and ``grade`` is below −``crest``: that hanging is the grade's, and the robot has
+      no sensor that tells it from a hole. (It is not left out of the comparison: another leg
+      hanging less than it is then not alone without ground either.)
     - ``uneven``: left and right legs finding the ground differently, in a way a stiff body
       rocking on smooth ground does not explain: with d_k = lost_Rk − lost_Lk for the front (1),
       middle (2) and hind (3) segments (0 unless both legs say), |d₁ + d₃| + |d₂|. Rough ground's
       bumps and holes differ from side to side at random. A change of grade lifts both legs of a
       pair alike (d = 0), and a body on its four corner legs rocks on a diagonal, R1 with L3 or L1
-      with R3, which lifts front and hind legs of opposite sides (d₁ = −d₃): both cancel. With
-      ``rocking: false``, Σ |d_k|.
+      with R3, which lifts front and hind legs of opposite sides (d₁ = −d₃): both cancel, up to
+      ``rock``: a diagonal whose legs both hang longer than a rocking body's is rough ground's
+      (2·(a − rock) on top, a = min(|d₁|, |d₃|) of a diagonal). With ``rocking: false``, Σ |d_k|.
 
     The motor commands must come from the previous tick (a UnitDelay after the controller's
     output): the preprocessing feeds the CPG that makes them.
@@ -212,6 +223,14 @@ class StanceContact(Block):
         )
         stance: float = Field(-1.0, description="the CTr command of a leg told to stand (SwingGate's) [G]")
         rocking: bool = Field(True, description="uneven leaves out a diagonal rocking (d1 = -d3)")
+        rock: float = Field(
+            0.4,
+            ge=0.0,
+            description="the share of stance up to which a diagonal is a body rocking; beyond it both its "
+            "legs count as uneven (0.4: walking on level floor rocks by at most 0.26-0.29, 0.58 in its "
+            "rarest ticks; a body straddling rough ground's dips on a diagonal, R3 with L1 for 10 s, "
+            "0.7-0.85) [D]",
+        )
         grace: int = Field(
             10,
             ge=0,
@@ -226,11 +245,22 @@ class StanceContact(Block):
             "share of lost contact counts (0.3: 1.3 s of stance; with 0.1 the robot's first steps, its "
             "feet still settling, read as rough ground for 9 s) [D]",
         )
+        crest: float = Field(
+            0.04,
+            ge=0.0,
+            description="rad of body pitch (input grade) beyond which a front leg's hanging (nose up) or a "
+            "hind leg's (nose down) is the grade's, and single is 0 while it hangs most (0.04 rad = 2.3°, "
+            "the slope detectors' release. In 6 parcours runs every one-leg hang was at a crest, none "
+            "over a pit: a front leg at +0.065 rad or more, the 4° incline's crest and the 10° slope's "
+            "top, or a hind leg at −0.15 at the down slope's; a front foot in the trap's pit tips the "
+            "nose down, to −0.07 rad, never up past +0.01) [D]",
+        )
 
     def input_ports(self):
         return (
             In("m", shape=(18,), range=(-1.0, 1.0), doc="motor commands of the previous tick"),
             *(In(leg, doc=f"foot-contact neuron of {leg}: > 0 = on the ground") for leg in LEGS),
+            In("grade", default=0.0, unit="rad", doc="body pitch, nose up + (a slow low-pass): the grade"),
         )
 
     outputs = (
@@ -244,14 +274,20 @@ class StanceContact(Block):
         State("age", 0.0, shape=(6,), doc="ticks each leg has been told to stand, 0 in swing"),
     )
 
-    def output(self, S, L, age):
+    def output(self, S, L, age, grade):
         known = S >= self.s_min  # told to stand long enough to say (not the delayed legs' first ticks)
         lost = np.where(known, L / np.maximum(S, self.s_min), 0.0)
         top = np.sort(lost, axis=-1)
-        single = top[..., -1] - top[..., -2]
+        first = np.argmax(lost, axis=-1)  # the leg with the largest share
+        grade_lifts = ((grade > self.crest) & FRONT[first]) | ((grade < -self.crest) & HIND[first])
+        single = np.where(grade_lifts, 0.0, top[..., -1] - top[..., -2])
         d = np.where(known[..., :3] & known[..., 3:], lost[..., :3] - lost[..., 3:], 0.0)
         if self.rocking:
-            uneven = np.abs(d[..., 0] + d[..., 2]) + np.abs(d[..., 1])
+            # the part of the end pairs' difference a diagonal explains, and how far it exceeds a rocking
+            front, hind = d[..., 0], d[..., 2]
+            diagonal = np.where(front * hind < 0.0, np.minimum(np.abs(front), np.abs(hind)), 0.0)
+            beyond = 2.0 * np.maximum(diagonal - self.rock, 0.0)
+            uneven = np.abs(front + hind) + np.abs(d[..., 1]) + beyond
         else:
             uneven = np.sum(np.abs(d), axis=-1)
         return lost, single, uneven

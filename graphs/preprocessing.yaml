@@ -70,19 +70,22 @@ blocks:
   # a foot needs to come down) in which its foot touches nothing, over 3.7 s (w_self = 0.99 [D]);
   # a leg counts once it has stood 30 % of the window (s_min = 0.3 [D]), so the legs the delay
   # lines hold still for the first 4.7 s are not compared with walking ones; uneven leaves out a
-  # body rocking on a diagonal (rocking = true [D]). All StanceContact's defaults
+  # body rocking on a diagonal, up to 0.4 of the stance (rocking = true, rock = 0.4 [D]), and
+  # single a leg a crest explains (crest = 0.04 rad [D]). All StanceContact's defaults
   # (blocks/preprocessing.py). Measured in the parcours (3 seeds): level floor walking 0-0.1 per
   # leg; a foot hanging in a hole 0.9-1.0; a change of grade under the stiff body lifts legs in
   # pairs: both middle legs at the foot of a slope (0.7-0.96 each, for tens of seconds), the
-  # front and hind pairs at a crest (0.4-0.9)
+  # front and hind pairs at a crest (0.4-0.9). A crest also lifts one leg alone, a front leg
+  # while the body climbs or a hind leg while it descends: grade, the incline's slow pitch, tells
+  # single which of those to leave to the grade
   stance:
     type: StanceContact
-    inputs: {m: inputs.m, R1: fc1.y, R2: fc2.y, R3: fc3.y, L1: fc4.y, L2: fc5.y, L3: fc6.y}
+    inputs: {m: inputs.m, R1: fc1.y, R2: fc2.y, R3: fc3.y, L1: fc4.y, L2: fc5.y, L3: fc6.y, grade: incline.y}
 
   # losing ground contact: one leg finds no ground where the other five do (single: the largest
-  # share minus the second largest). Outside holes the parcours reads at most 0.3-0.66 (95th
-  # percentile per segment; grade changes lift pairs, which read alike), a foot hanging in the
-  # trap's pit reaches 0.6 within 4-8 s
+  # share minus the second largest, 0 while a crest explains the leg). Outside holes the parcours
+  # reads at most 0.3-0.66 (95th percentile per segment; grade changes lift pairs, which read
+  # alike), a foot hanging in the trap's pit reaches 0.6 within 4-8 s
   losing_contact:
     type: ThresholdDetector
     params:
@@ -169,7 +172,12 @@ blocks:
     type: ThresholdDetector
     params:
       direction: below
-      threshold: -0.12           # [D] −0.12 rad = 6.9° nose down
+      threshold: -0.09           # [D] −0.09 rad = 5.2° nose down, sooner than up_slope: a body
+                                 # coming over the crest of a downward slope straddles it on its
+                                 # middle legs, tipped by half the grade (parcours, 10° slope: 4
+                                 # of 6 runs held −0.09 to −0.10 for 3-11 s with −0.12, in the
+                                 # default gait); a leg in the trap's pit tips it past −0.09 for
+                                 # under a second, while rough ground (ranked higher) is read
       release: -0.04             # [D] −0.04 rad, as up_slope
     inputs: {x: incline.y}
   tilt:
@@ -180,7 +188,7 @@ blocks:
     inputs: {x: inputs.IM}
   # level floor: IM ≈ 0. "All FC normal" is the priority's part: rough terrain and losing
   # ground contact, both read from FC, rank above level floor. Between the level tolerance
-  # (released above 2.9°) and the slope thresholds (released below 5.2°) nothing specific is
+  # (released above 2.9°) and the slope thresholds (6.9° up, 5.2° down) nothing specific is
   # sensed: the default gait (p = 9), e.g. on a 4° incline, whose pitch the slow wave keeps
   # within ±0.01 rad once a stride has passed (the hysteresis bands never meet)
   level_floor:
@@ -193,26 +201,35 @@ blocks:
 
   # ---- light: per side, so a lamp seen by one LDR counts. The sensor interface maps 0-500 lx
   # onto 0..1; a "normal" lamp (100 cd) straight ahead gives 73/d² lx (d in m; the LDRs look 30°
-  # to the sides), a "strong" one (1000 cd) ten times that
+  # to the sides), a "strong" one (1000 cd) ten times that. Each LDR is smoothed first: a
+  # threshold on the raw reading fires on its noise (the closed loop's 1 lx std), a lamp's 27 lx
+  # crossing 30 lx within seconds (parcours: 0.1 m before the lamp is in reach); over 0.37 s the
+  # noise is 0.23 lx
+  ldr_L:
+    type: LowPassNeuron          # w_self = 0.9 [D]: 10 ticks = 0.37 s, LowPassNeuron's default
+    inputs: {x: inputs.LDR1}
+  ldr_R:
+    type: LowPassNeuron          # [D] as ldr_L
+    inputs: {x: inputs.LDR2}
   light_L:
     type: ThresholdDetector
     params: {threshold: 0.06, release: 0.04}  # [D] light: 30 lx (a normal lamp 1.6 m ahead),
-    inputs: {x: inputs.LDR1}                  # released at 20 lx (1.9 m)
+    inputs: {x: ldr_L.y}                      # released at 20 lx (1.9 m)
   light_R:
     type: ThresholdDetector
     params: {threshold: 0.06, release: 0.04}  # [D] as light_L
-    inputs: {x: inputs.LDR2}
+    inputs: {x: ldr_R.y}
   light:
     type: Sum
     inputs: {in0: light_L.y, in1: light_R.y}
   strong_L:
     type: ThresholdDetector
     params: {threshold: 0.8, release: 0.6}    # [D] strong light: 400 lx (a normal lamp 0.43 m
-    inputs: {x: inputs.LDR1}                  # ahead, a strong one 1.35 m), released at 300 lx
+    inputs: {x: ldr_L.y}                      # ahead, a strong one 1.35 m), released at 300 lx
   strong_R:
     type: ThresholdDetector
     params: {threshold: 0.8, release: 0.6}    # [D] as strong_L
-    inputs: {x: inputs.LDR2}
+    inputs: {x: ldr_R.y}
   strong_light:
     type: Sum
     inputs: {in0: strong_L.y, in1: strong_R.y}

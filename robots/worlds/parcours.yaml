@@ -3,12 +3,13 @@ doc: >
   The walking parcours of the paper's Fig. 3B, in its order, with a predator and a gentle incline
   added so that one run shows the behaviours of Table 1 in sequence (`cpgflow experiment
   parcours`): level floor (tetrapod) where a predator attacks from behind after 10 s (tripod
-  escape), a gentle 4 degree incline (neither level
-  nor a slope: the default slow wave), an upward slope (fast wave), rough ground with holes (fast
-  wave; the crests on either side of it strand the stiff-legged robot for seconds: chaos,
-  self-untrapping), a downward slope (transition gait), and a lamp on the level floor beyond
-  (tripod toward the light, then resting in its strong light). Barriers line the corridor, 1.3 m
-  wide: the robot's heading drifts, and it turns away from them (orienting away from obstacles).
+  escape), a gentle 4 degree incline (neither level nor a slope: the default slow wave), an upward
+  slope (fast wave), rough ground with holes (fast wave; its holes are 8 cm wide: a foot over one
+  rests on its rim or steps out again, and in six runs no leg was caught long enough for chaos,
+  which the trap worlds test), a downward slope (transition gait), and a lamp on the level floor
+  beyond (tripod toward the light, then resting in its strong light). Barriers line the corridor,
+  1.3 m wide: the robot's heading drifts, and it turns away from them (orienting away from
+  obstacles).
 terrain:
   seed: 7
   width: 2.0

@@ -183,6 +183,17 @@ def test_the_predator_escape_outlasts_the_attack():
     assert 6.5 < (back - 104) * 0.037 < 9.5 and p[back] == 5  # 8 s later: level floor again
 
 
+def test_the_light_detector_waits_for_the_light_not_for_the_ldrs_noise():
+    """A lamp a little too far away (27 lx against the 30 lx switch-on) under the closed loop's
+    sensor noise (1 lx std) is not light; 32 lx is. The sensor interface maps 0-500 lx onto 0..1."""
+    ticks, lx = 2000, np.array([27.0, 32.0])
+    noise = np.random.default_rng(3).normal(0.0, 1.0, (ticks, 2))
+    ldr = (lx + noise) / 500.0
+    dark = np.zeros((ticks, 2))
+    p = Graph.load(AMOS).build(batch=2).run(ticks, inputs={"LDR1": ldr, "LDR2": dark})["gait.p"]
+    assert (p[:, 0] != 4).all() and p[-1, 1] == 4
+
+
 def test_upside_down_holds_the_protective_posture(patterns_run):
     b = list(PATTERNS).index("upside-down: the period is kept")
     posture = np.tile([0.0, 1.0, -1.0], 6)
@@ -195,8 +206,8 @@ def test_upside_down_holds_the_protective_posture(patterns_run):
 
 
 def test_open_loop_run_from_an_input_file_records_the_motor_commands(tmp_path, capsys):
-    ticks = 400
-    light = np.where(np.arange(ticks) >= 200, 0.9, 0.0)  # a strong lamp at tick 200
+    ticks = 500
+    light = np.where(np.arange(ticks) >= 200, 0.9, 0.0)  # a strong lamp at tick 200 (smoothed: 20 ticks)
     sensors = tmp_path / "sensors.npz"
     np.savez(sensors, LDR1=light, LDR2=light, FC1=np.ones(ticks))
     out = tmp_path / "out.npz"

@@ -103,11 +103,14 @@ def test_threshold_detector_switches_on_and_off_at_its_two_thresholds():
         Graph().add("d", "ThresholdDetector", {"threshold": 0.4, "release": 0.6})
 
 
-def _stance_contact(ctr, contact, w=0.9):
-    """StanceContact driven by CTr commands (ticks, 6) and contacts (ticks, 6) of the legs R1..L3."""
+def _stance_contact(ctr, contact, w=0.9, grade=None):
+    """StanceContact driven by CTr commands (ticks, 6) and contacts (ticks, 6) of the legs R1..L3,
+    and the body's pitch (ticks,) when given."""
     m = np.zeros((len(ctr), 18))
     m[:, 1::3] = ctr
     inputs = {"m": m, **{leg: contact[:, k] for k, leg in enumerate(LEGS)}}
+    if grade is not None:
+        inputs["grade"] = grade
     return run_block("StanceContact", {"w_self": w, "s_min": 0.1}, inputs)
 
 
@@ -133,9 +136,12 @@ def test_stance_contact_counts_only_the_stance_the_cpg_commands():
     out = _stance_contact(ctr, pair)
     assert abs(out["single"][-1]) < 1e-9 and abs(out["uneven"][-1]) < 1e-9
     rocking = on.copy()
-    rocking[:, [0, 5]] = -1.0  # a stiff body on its corner legs rocks on the diagonal R1-L3: no rough ground
+    rocking[::4, [0, 5]] = -1.0  # a body on its corner legs rocks on the diagonal R1-L3: no rough ground
     out = _stance_contact(ctr, rocking)
-    assert abs(out["uneven"][-1]) < 1e-9
+    assert 0.2 < out["lost"][-1, 0] < 0.3 and abs(out["uneven"][-1]) < 1e-9
+    straddling = on.copy()
+    straddling[:, [2, 3]] = -1.0  # R3 and L1 in dips for the whole window: longer than a rocking body's
+    assert _stance_contact(ctr, straddling)["uneven"][-1] == pytest.approx(2 * (1.0 - 0.4))
     rough = on.copy()
     rough[:, [0, 2]] = -1.0  # the right front and hind feet find no ground, the left ones do
     assert _stance_contact(ctr, rough)["uneven"][-1] == pytest.approx(2.0)
@@ -143,6 +149,32 @@ def test_stance_contact_counts_only_the_stance_the_cpg_commands():
     held_up[:, 0] = 0.5  # a leg never told to stand counts for nothing, whatever its foot reads
     out = _stance_contact(held_up, hanging)
     assert abs(out["lost"][-1, 0]) < 1e-12
+
+
+def test_stance_contact_leaves_a_hanging_leg_to_the_grade_at_a_crest():
+    ticks = 570
+    ctr = np.where(np.arange(ticks)[:, None] % 60 < 30, -1.0, 0.5) * np.ones((1, 6))
+    on = np.ones((ticks, 6))
+
+    def single(hang, pitch, also=None):
+        contact = on.copy()
+        contact[:, hang] = -1.0  # this foot hangs: no ground in its stance
+        if also is not None:
+            contact[::2, also] = -1.0  # another foot finds the ground half the time
+        return _stance_contact(ctr, contact, grade=np.full(ticks, pitch))["single"][-1]
+
+    r1, r3, r2 = 0, 2, 1  # R1 front, R2 middle, R3 hind
+    assert single(r1, 0.0) == pytest.approx(1.0)  # level: a front foot in a hole
+    assert single(r1, -0.07) == pytest.approx(1.0)  # the nose tipped down into it: still a hole
+    assert single(r1, 0.065) == 0.0  # nose up: the ground falls away past a crest ahead
+    assert single(r3, 0.065) == pytest.approx(1.0)  # ... which lifts no hind leg
+    assert single(r3, -0.15) == 0.0  # nose down: a crest behind lifts a hind leg
+    assert single(r2, 0.15) == pytest.approx(1.0)  # never a middle leg
+    assert single(r2, -0.15) == pytest.approx(1.0)
+    # the front leg the grade explains still counts against the others: a hind leg hanging half
+    # the time is not alone without ground while the front one hangs more
+    assert single(r1, 0.065, also=r3) == 0.0
+    assert single(r3, 0.065, also=r1) == pytest.approx(0.5, abs=0.05)  # the hind leg hangs most
 
 
 def test_minimal_recurrent_controller_pair_follows_its_equations():
