@@ -110,8 +110,12 @@ blocks:
     type: ThresholdDetector
     params:
       direction: below
-      threshold: 0.05            # [D] 0.05 rad = 2.9° mean |pitch| (tilt, 3.7 s): the level floor
-      release: 0.06              # detector's release; released above 0.06 rad = 3.4°
+      threshold: 0.03            # [D] 0.03 rad = 1.7° mean |pitch| (tilt, 3.7 s), released above
+      release: 0.04              # 0.04 rad = 2.3°: rough ground lies within 0.035; coming off the
+                                 # down slope the stance windows still hold the slope's hanging
+                                 # legs, which with 0.05/0.06 read as rough at its foot in 5 of 6
+                                 # parcours runs (3 s after leveling, uneven 0.5-0.7), with these
+                                 # in 2 (the rough scenario: p = 8 for 96.5-100 % of its rough time)
     inputs: {x: tilt.y}
   uneven_level:
     type: Product
