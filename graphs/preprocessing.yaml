@@ -100,12 +100,16 @@ blocks:
   # pitched 4-10°: not level), the foot of the down slope 0.11-0.35, the foot of the 4° incline
   # 0.07-0.12 (never above 0.4: the compliant backbone, robots/model.py, lets the front segment
   # follow the grade; with a stiff one the middle legs hung there, 0.25-0.35, and read as rough)
+  # The threshold sees uneven contact only while the body lies level (uneven_level, below): with
+  # the level gate after it, a reading latched on the down slope (0.5-1.0 while the body pitched
+  # 5-9°) counted the moment the body leveled at its foot, its windows still holding the slope's
+  # hanging legs: fast wave for 5-6 s at x 5.03 in parcours seeds 1 and 5
   uneven_contact:
     type: ThresholdDetector
     params:
       threshold: 0.4             # [D] 0.4: with 0.5 the rough scenario held p = 8 only 75-91 % of
       release: 0.2               # its time on rough ground; 0.2 [D]
-    inputs: {x: stance.uneven}
+    inputs: {x: uneven_level.y}
   level_body:
     type: ThresholdDetector
     params:
@@ -117,16 +121,19 @@ blocks:
                                  # parcours runs (3 s after leveling, uneven 0.5-0.7), with these
                                  # in 2 (the rough scenario: p = 8 for 96.5-100 % of its rough time)
     inputs: {x: tilt.y}
-  uneven_level:
+  uneven_level:                  # uneven contact on a level body
     type: Product
-    inputs: {in0: uneven_contact.y, in1: level_body.y}
+    inputs: {in0: stance.uneven, in1: level_body.y}
   rough_trace:                   # rough ground is rough between its bumps: held for seconds
     type: LowPassNeuron
-    params: {w_self: 0.98}       # [D] 0.98: 50 ticks; with the 0.05 below, held 5.5 s after the
-    inputs: {x: uneven_level.y}  # last uneven step (rough ground dips below the release for 2-5 s)
+    params: {w_self: 0.99}       # [D] 0.99: 100 ticks; with the 0.05 below, held 11 s after the
+    inputs: {x: uneven_contact.y}  # last uneven step. Rough ground dips below the release for
+                                 # 2-5 s, and where both middle legs hang alike in one dip (0.6-0.9
+                                 # each, uneven 0-0.2) for 8 s: with 0.98 (5.5 s) that read as
+                                 # level floor (parcours seed 0, x 3.61: the tetrapod for 7 s)
   rough_fc:
     type: ThresholdDetector
-    params: {threshold: 0.05}    # [D] 0.05: on 3 ticks after uneven contact on level pitch
+    params: {threshold: 0.05}    # [D] 0.05: on 6 ticks after uneven contact on level pitch
     inputs: {x: rough_trace.y}
   gyro:                          # the learning neuron's gyro sensor (an output)
     type: LowPassNeuron
