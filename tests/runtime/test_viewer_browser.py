@@ -76,7 +76,8 @@ def test_the_page_loads_with_no_console_errors_and_draws_the_closed_subgraphs(br
 def test_a_subgraph_opens_and_closes(viewer):
     viewer.find_element(By.CSS_SELECTOR, '[data-subgraph="pre"] [data-toggle="pre"]').click()
     assert drawn(viewer, '[data-cluster="pre"]') and not drawn(viewer, '[data-subgraph="pre"]')
-    assert len(drawn(viewer, "[data-block]")) == 47 + 1  # preprocessing's blocks, and m_last
+    blocks = len(Graph.load(ROOT / "graphs/preprocessing.yaml").nodes)  # preprocessing's blocks
+    assert len(drawn(viewer, "[data-block]")) == blocks + 1  # ... and m_last
     # a wire from inside the opened subgraph to a closed one starts at the block's own port
     assert drawn(viewer, '[data-from="pre.upside_down.y"][data-to="gait.upside_down"]')
     viewer.find_element(By.CSS_SELECTOR, '[data-cluster="pre"] [data-toggle="pre"]').click()
