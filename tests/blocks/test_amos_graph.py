@@ -194,6 +194,27 @@ def test_the_light_detector_waits_for_the_light_not_for_the_ldrs_noise():
     assert (p[:, 0] != 4).all() and p[-1, 1] == 4
 
 
+def test_rough_ground_is_read_from_a_level_body_not_from_a_slope_left_behind():
+    """Two legs of one side hang (uneven contact) on a body pitched nose down 0.2 rad, then the
+    body levels and every foot stands. The stance windows still hold the hanging legs when the
+    body reads as level (uneven 0.3, inside the threshold's hysteresis band): that is the slope's,
+    not rough ground (parcours: the down slope's foot). The same hanging on a level body is."""
+    ticks, half = 1200, 600
+    im = np.zeros((ticks, 2))
+    im[:half, 0] = -0.2  # instance 0 pitched, then level; instance 1 level throughout
+    fc = {f"FC{k}": np.ones((ticks, 2)) for k in range(1, 7)}
+    for k in (1, 2):  # R1 and R2 find no ground, then do
+        fc[f"FC{k}"][:half] = 0.0
+    quiet = {k: np.zeros((ticks, 2)) for k in ("GR", "LDR1", "LDR2", "IR7", "AW", "UD")}
+    pre = Graph.load(graph_dirs()[0] / "preprocessing.yaml")
+    sim = pre.build(batch=2, probes=["stance.uneven", "level_body.y"])
+    out = sim.run(ticks, inputs={"IM": im, **fc, **quiet})
+    leveled = half + int(np.argmax(out["level_body.y"][half:, 0] > 0.5))
+    assert leveled > half and 0.2 < out["stance.uneven"][leveled, 0] < 0.4  # the windows still remember
+    assert out["rough.y"][:, 0].max() == 0.0
+    assert (out["rough.y"][:half, 1] > 0.5).mean() > 0.8 and out["losing_contact.y"].max() == 0.0
+
+
 def test_upside_down_holds_the_protective_posture(patterns_run):
     b = list(PATTERNS).index("upside-down: the period is kept")
     posture = np.tile([0.0, 1.0, -1.0], 6)
