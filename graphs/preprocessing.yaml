@@ -119,7 +119,8 @@ blocks:
                                  # down slope the stance windows still hold the slope's hanging
                                  # legs, which with 0.05/0.06 read as rough at its foot in 5 of 6
                                  # parcours runs (3 s after leveling, uneven 0.5-0.7), with these
-                                 # in 2 (the rough scenario: p = 8 for 96.5-100 % of its rough time)
+                                 # in 2, and with the gate before the threshold (uneven_level) in 1
+                                 # (the rough scenario: p = 8 for all of its rough time)
     inputs: {x: tilt.y}
   uneven_level:                  # uneven contact on a level body
     type: Product
