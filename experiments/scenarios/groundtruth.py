@@ -30,8 +30,13 @@ How each cause is computed (exactly, at every tick):
   d = sqrt(I / E_on − near²): for a normal lamp (100 cd) 1.83 m for light (30 lx) and 0.50 m for
   strong light (400 lx); for a strong one (1000 cd) 5.8 m and 1.58 m. Occlusion is not modelled.
 - ``obstacles``: a box obstacle hit by a ray of a front IR sensor (IR1..IR4, from their mounts)
-  within the range at which the controller sees anything at all (the sensor interface's
-  ``sensors.ir1.in_range``: proximity 0 from 0.5 m on), the box spanning the sensor's height.
+  within the distance at which its reading turns the orienting unit's IR controller on
+  (:func:`ir_switch_on`: the minimal recurrent controllers ``controller.orient.ir_front`` and
+  ``ir_legs`` from rest, the other side sensing nothing, through the sensor interface's
+  ``sensors.irK`` and the orienting graph's ``irK_s`` scalings: 0.39 m with the shipped [G]
+  weights, where the interface's range alone would say 0.5 m), the box spanning the sensor's
+  height. Like the lamps' reach, it is where the controller responds, not where a sensor reads
+  anything at all.
 - ``predator``: a predator event of the world active (from its time for its duration).
 - ``upside_down``: the robot turned over: its feet, on average, above its base.
 - ``default``: none of the others.
@@ -99,8 +104,18 @@ TIMED = ("predator", "upside_down")
 #: the parameters of the closed-loop graph the causes are computed from (their one source)
 LEVEL, SLOPE = "controller.pre.level_floor.threshold", "controller.pre.up_slope.threshold"
 LIGHT, STRONG = "controller.pre.light_L.threshold", "controller.pre.strong_L.threshold"
-LDR_SCALE, IR_SCALE = "sensors.ldr1.in_range", "sensors.ir1.in_range"
-PARAMS = (LEVEL, SLOPE, LIGHT, STRONG, LDR_SCALE, IR_SCALE)
+LDR_SCALE = "sensors.ldr1.in_range"
+#: the front IR sensors' scalings (metres -> proximity -> the controller's −1..1) and the
+#: orienting unit's IR controllers (MinimalRecurrentController) they feed
+IR_SENSORS = ("ir1", "ir2", "ir3", "ir4")
+IR_SCALES = tuple(
+    f"{b}.{r}"
+    for k in IR_SENSORS
+    for b in (f"sensors.{k}", f"controller.orient.{k}_s")
+    for r in ("in_range", "out_range")
+)
+IR_CONTROLLERS = ("controller.orient.ir_front", "controller.orient.ir_legs")
+PARAMS = (LEVEL, SLOPE, LIGHT, STRONG, LDR_SCALE, *IR_SCALES, *(f"{c}.g" for c in IR_CONTROLLERS))
 #: the grid on which positions are compared for the tolerance, m
 CELL = 0.02
 #: an episode this long shows its behaviour (shorter ones are transitions between two): the
@@ -116,7 +131,7 @@ class Thresholds:
     slope_rad: float
     light_lx: float
     strong_lx: float
-    ir_range_m: float
+    ir_on_m: float
 
 
 @lru_cache(maxsize=4)
@@ -136,8 +151,44 @@ def thresholds(graph: str | None = None) -> Thresholds:
         slope_rad=float(v[SLOPE]),
         light_lx=float(v[LIGHT]) * full_scale,
         strong_lx=float(v[STRONG]) * full_scale,
-        ir_range_m=float(max(v[IR_SCALE])),
+        ir_on_m=max(
+            _unscale(
+                _unscale(x, v[f"controller.orient.{k}_s.in_range"], v[f"controller.orient.{k}_s.out_range"]),
+                v[f"sensors.{k}.in_range"],
+                v[f"sensors.{k}.out_range"],
+            )
+            for k in IR_SENSORS
+            for x in {ir_switch_on(g.validate().blocks[c].block) for c in IR_CONTROLLERS}
+        ),
     )
+
+
+def _unscale(y: float, in_range, out_range) -> float:
+    """The raw value a SensorScale maps onto ``y`` (the inverse of its linear map)."""
+    (a, b), (c, d) = in_range, out_range
+    return float(a + (y - c) * (b - a) / (d - c))
+
+
+def ir_switch_on(mrc: Any, ticks: int = 300, tol: float = 1e-6) -> float:
+    """The least input (−1..1, held) on one side of a minimal recurrent controller ``mrc`` (a
+    MinimalRecurrentController block) that turns that side on (y > 0 within ``ticks``) from rest,
+    the other side sensing nothing (−1): bisection over the block's own update. 1.0 if none does."""
+
+    def turns_on(x: float) -> bool:
+        yl = yr = mrc.y0
+        for _ in range(ticks):
+            yl, yr = mrc.update(x, -1.0, yl, yr)
+        return bool(yl > 0.0)
+
+    lo, hi = -1.0, 1.0
+    if turns_on(lo):  # on with nothing sensed
+        return lo
+    if not turns_on(hi):  # never on short of touching
+        return hi
+    while hi - lo > tol:
+        mid = 0.5 * (lo + hi)
+        lo, hi = (lo, mid) if turns_on(mid) else (mid, hi)
+    return hi
 
 
 def light_distance(candela: float, lux: float, ambient: float = 0.0, near: float | None = None) -> float:
@@ -257,7 +308,8 @@ def _ground_height(grid, x: float, y: float) -> float:
 
 
 def _obstacles(world: World, grid, pose: np.ndarray, th: Thresholds) -> np.ndarray:
-    """A box within the range of a front IR ray, spanning the sensor's height (a 2D slab test)."""
+    """A box within the reach of a front IR ray (:attr:`Thresholds.ir_on_m`), spanning the sensor's
+    height (a 2D slab test)."""
     sp = SensorParams()
     seen = np.zeros(len(pose), bool)
     front = [sp.ir_mounts[n] for n in sp.ir_enabled if sp.ir_mounts[n].segment == "front"]
@@ -276,7 +328,7 @@ def _obstacles(world: World, grid, pose: np.ndarray, th: Thresholds) -> np.ndarr
             lo = np.where(d == 0, np.where(np.abs(org) <= half, -np.inf, np.inf), np.minimum(t1, t2))
             hi = np.where(d == 0, np.where(np.abs(org) <= half, np.inf, -np.inf), np.maximum(t1, t2))
             enter, leave = np.maximum(lo.max(1), 0.0), hi.min(1)
-            seen |= (leave >= enter) & (enter <= th.ir_range_m) & (z >= bottom) & (z <= bottom + o.size[2])
+            seen |= (leave >= enter) & (enter <= th.ir_on_m) & (z >= bottom) & (z <= bottom + o.size[2])
     return seen
 
 

@@ -131,6 +131,41 @@ def test_the_lamp_of_the_parcours_is_light_within_the_computed_distance():
     assert "light" not in at(world, lamp[0] - ldr - ahead - 0.05)
 
 
+def _steers(distance_m: float, ticks: int = 100) -> bool:
+    """Whether the orienting graph (graphs/orienting.yaml) steers away with its front left IR held
+    at ``distance_m`` from an obstacle, through the closed loop's sensor interface scaling."""
+    from cpgflow.experiments.closed_loop.graph import closed_loop_graph, param_value
+    from cpgflow.experiments.scenarios.behaviour import STEERING_U
+    from cpgflow.runtime import Graph
+    from cpgflow.runtime.plugins import graph_dirs
+
+    g = closed_loop_graph()
+    (d0, d1), (p0, p1) = param_value(g, "sensors.ir1.in_range"), param_value(g, "sensors.ir1.out_range")
+    proximity = p0 + (distance_m - d0) * (p1 - p0) / (d1 - d0)
+    orienting = Graph.load(graph_dirs()[0] / "orienting.yaml").build(probes=["orient.u_L", "orient.u_R"])
+    quiet = {k: np.zeros(ticks) for k in ("IR2", "IR3", "IR4", "LDR1", "LDR2")}
+    out = orienting.run(ticks, inputs={"IR1": np.full(ticks, proximity), **quiet})
+    return bool(max(out["orient.u_L"][-1], out["orient.u_R"][-1]) > STEERING_U)
+
+
+def test_an_obstacle_is_a_cause_from_where_the_orienting_unit_turns_away_from_it():
+    """The obstacle cause reaches as far as a front IR reading that turns the orienting unit's IR
+    controller on (0.39 m with the [G] weights), not the 0.5 m from which the sensor reads anything:
+    like the light's, it is where the controller responds."""
+    on = gt.thresholds().ir_on_m
+    assert _steers(on - 0.005) and not _steers(on + 0.005)
+    assert 0.3 < on < 0.5  # within the sensor interface's range, short of its end
+    # a box ahead (scenario_obstacles: its face at x 0.64), seen along IR1's ray (10° to the left)
+    world = load_world("scenario_obstacles")
+    box = world.obstacles[0]
+    face = box.position[0] - box.size[0] / 2
+    ir1 = SensorParams().ir_mounts["IR1"]
+    ahead = gt._mount_xy(ir1)[0]
+    along = math.cos(math.radians(ir1.yaw_deg))
+    assert "obstacles" in at(world, face - ahead - (on - 0.01) * along)
+    assert "obstacles" not in at(world, face - ahead - (on + 0.01) * along)
+
+
 def test_a_predator_is_present_for_its_duration():
     world = load_world("scenario_predator")
     p = world.predators[0]
