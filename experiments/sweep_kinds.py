@@ -31,21 +31,44 @@ class _Params(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
 
+def _content(path: Path) -> bytes:
+    """What a file says, without its comments and layout: a YAML file's data, a Python module's
+    syntax tree (docstrings are part of it, comments are not)."""
+    import ast
+    import json
+
+    import yaml
+
+    text = path.read_text(encoding="utf-8")
+    if path.suffix == ".py":
+        return ast.dump(ast.parse(text, filename=str(path))).encode()
+    return json.dumps(yaml.safe_load(text), sort_keys=True, default=str).encode()
+
+
 @functools.lru_cache(maxsize=1)
 def _shipped_files_sha() -> str:
-    """The sha256 of every shipped graph and world file and of the robot model's parameters: a
-    closed-loop run's result depends on the controller's graph files (a detector's threshold), the
-    worlds and the robot (a servo's gain), so a change to any gives new row keys, and a rerun does
-    not take an old row for this controller's (other code changes are not covered: each row
-    carries the cpgflow version)."""
+    """The sha256 of what every shipped graph and world file says, of the code of the blocks and
+    of the robot (its model, sensors, actuators) and of the robot model's parameters: a closed-loop
+    run's result depends on the controller's graph files (a detector's threshold), the blocks'
+    equations, the worlds and the robot (a servo's gain), so a change to any gives new row keys,
+    and a rerun does not take an old row for this controller's. A comment or a layout change
+    gives the same keys. (The runtime's and the experiments' code are not covered: each row
+    carries the cpgflow version.)"""
+    import cpgflow.blocks
+    import cpgflow.robots
     from cpgflow.robots.model import HexapodParams
     from cpgflow.robots.worlds import WORLDS_DIR
     from cpgflow.runtime.plugins import graph_dirs
 
     h = hashlib.sha256()
-    for folder in (*graph_dirs(), WORLDS_DIR):
-        for f in sorted(folder.glob("*.yaml")):
-            h.update(f.name.encode() + b"\0" + f.read_bytes() + b"\0")
+    code = [Path(p) for pkg in (cpgflow.blocks, cpgflow.robots) for p in pkg.__path__]
+    for folder, pattern in (
+        *((d, "*.yaml") for d in graph_dirs()),
+        (WORLDS_DIR, "*.yaml"),
+        *((d, "*.py") for d in code),
+    ):
+        for f in sorted(folder.glob(pattern)):
+            h.update(f.name.encode() + b"\0" + _content(f) + b"\0")
     h.update(HexapodParams().model_dump_json().encode())
     return h.hexdigest()
 
