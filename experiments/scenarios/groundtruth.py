@@ -146,6 +146,8 @@ def thresholds(graph: str | None = None) -> Thresholds:
     check_paths(g, params=PARAMS, purpose=__name__)
     v = {p: param_value(g, p) for p in PARAMS}
     full_scale = float(v[LDR_SCALE][1]) - float(v[LDR_SCALE][0])
+    blocks = g.validate().blocks
+    switch_on = {ir_switch_on(blocks[c].block) for c in IR_CONTROLLERS}  # scaled inputs, −1..1
     return Thresholds(
         level_rad=float(v[LEVEL]),
         slope_rad=float(v[SLOPE]),
@@ -158,7 +160,7 @@ def thresholds(graph: str | None = None) -> Thresholds:
                 v[f"sensors.{k}.out_range"],
             )
             for k in IR_SENSORS
-            for x in {ir_switch_on(g.validate().blocks[c].block) for c in IR_CONTROLLERS}
+            for x in switch_on
         ),
     )
 

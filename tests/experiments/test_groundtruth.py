@@ -134,14 +134,13 @@ def test_the_lamp_of_the_parcours_is_light_within_the_computed_distance():
 def _steers(distance_m: float, ticks: int = 100) -> bool:
     """Whether the orienting graph (graphs/orienting.yaml) steers away with its front left IR held
     at ``distance_m`` from an obstacle, through the closed loop's sensor interface scaling."""
-    from cpgflow.experiments.closed_loop.graph import closed_loop_graph, param_value
+    from cpgflow.experiments.closed_loop.graph import closed_loop_graph
     from cpgflow.experiments.scenarios.behaviour import STEERING_U
     from cpgflow.runtime import Graph
     from cpgflow.runtime.plugins import graph_dirs
 
-    g = closed_loop_graph()
-    (d0, d1), (p0, p1) = param_value(g, "sensors.ir1.in_range"), param_value(g, "sensors.ir1.out_range")
-    proximity = p0 + (distance_m - d0) * (p1 - p0) / (d1 - d0)
+    interface = closed_loop_graph().validate().blocks["sensors.ir1"].block  # its SensorScale
+    proximity = float(interface.output(distance_m))
     orienting = Graph.load(graph_dirs()[0] / "orienting.yaml").build(probes=["orient.u_L", "orient.u_R"])
     quiet = {k: np.zeros(ticks) for k in ("IR2", "IR3", "IR4", "LDR1", "LDR2")}
     out = orienting.run(ticks, inputs={"IR1": np.full(ticks, proximity), **quiet})
